@@ -1,0 +1,24 @@
+"""Test-run environment shared by every test: DDS on loopback, a fresh ROS domain per run.
+
+Set before any test imports rclpy or starts a node, so the whole run, and every node process it
+starts, stays on this machine and cannot meet another run's nodes.
+"""
+import os
+import random
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent
+
+
+def pytest_configure(config):
+    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(ROOT / "config" / "fastdds_localhost.xml")
+    os.environ["RMW_IMPLEMENTATION"] = "rmw_fastrtps_cpp"
+    # A fresh domain for this run (Fast DDS's port mapping allows 0..232 on Linux; stay low).
+    os.environ["ROS_DOMAIN_ID"] = str(random.SystemRandom().randint(1, 100))
+    config.stash["ros_domain_id"] = os.environ["ROS_DOMAIN_ID"]
+
+
+def pytest_report_header(config):
+    return (f"ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']} (fresh for this run), "
+            f"ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, Fast DDS profile: loopback only")

@@ -1,0 +1,15 @@
+# State of the learner's model, published on /learner/status (reliable, transient local) after
+# every change.
+
+std_msgs/Header header     # stamp: when the status was produced
+string method              # velocity policy: dmm | mean | balanced
+string[] joints            # joint names, the order of state and velocity vectors
+bool fitted                # false until a model has been fitted or resumed
+uint32 n_components        # number of Gaussian components K (sum over both classes for balanced)
+uint32 n_points            # number of state-velocity points the model was fitted or last updated on
+float64 total_weight       # sum of the point weights behind the model (N, or the accrued reward)
+float64 log_likelihood     # weighted log-likelihood of the fitted data (nats), NaN when not fitted
+float64 bic                # Bayesian information criterion of the fit (math.md 1), NaN when not fitted
+uint32 n_updates           # sample-and-merge updates applied since the initial fit
+string message             # human-readable summary: what happened last (fit, update, resume, error)
+string checkpoint          # path of the checkpoint file holding this model; empty when none

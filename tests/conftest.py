@@ -1,0 +1,184 @@
+"""Integration-test harness: node processes started by package and executable name, a test-side
+rclpy node to talk to them over DDS, and waits by graph discovery (never a fixed sleep).
+
+Fixtures
+--------
+ros : session-wide :class:`RosHarness` (one rclpy context and node, spun in a thread)
+launch : per-test :class:`Launcher`; every process it started is stopped (SIGINT, SIGTERM,
+    SIGKILL) when the test ends, and its log is attached to the report when the test fails.
+"""
+from __future__ import annotations
+
+import threading
+import time
+from pathlib import Path
+from typing import Any, Callable, Mapping
+
+import pytest
+import rclpy
+from rclpy.executors import MultiThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import QoSProfile
+
+from lff_learner.processes import ManagedProcess, ProcessGroup, ros2_run
+
+LOG_TAIL_BYTES = 30_000
+_PROCS = pytest.StashKey[list]()
+
+
+class Collector:
+    """Messages received on one subscription, with a wait."""
+
+    def __init__(self) -> None:
+        self.messages: list[Any] = []
+        self._cond = threading.Condition()
+
+    def __call__(self, msg: Any) -> None:
+        with self._cond:
+            self.messages.append(msg)
+            self._cond.notify_all()
+
+    def wait_for(self, count: int = 1, timeout: float = 10.0,
+                 predicate: Callable[[list[Any]], bool] | None = None) -> list[Any]:
+        """Wait until ``count`` messages (or ``predicate(messages)``) and return them."""
+        test = predicate or (lambda msgs: len(msgs) >= count)
+        with self._cond:
+            if not self._cond.wait_for(lambda: test(self.messages), timeout):
+                raise TimeoutError(f"got {len(self.messages)} messages in {timeout} s")
+            return list(self.messages)
+
+    def clear(self) -> None:
+        with self._cond:
+            self.messages.clear()
+
+
+class RosHarness:
+    """The test process's own node, spun in a background thread."""
+
+    def __init__(self) -> None:
+        rclpy.init()
+        self.node = Node("lff_test_harness")
+        self.executor = MultiThreadedExecutor(num_threads=4)
+        self.executor.add_node(self.node)
+        self._thread = threading.Thread(target=self.executor.spin, daemon=True)
+        self._thread.start()
+
+    def shutdown(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown()
+
+    @staticmethod
+    def wait_until(predicate: Callable[[], bool], timeout: float, what: str,
+                   poll: float = 0.05) -> None:
+        deadline = time.monotonic() + timeout
+        while not predicate():
+            if time.monotonic() > deadline:
+                raise TimeoutError(f"timed out after {timeout} s waiting for {what}")
+            time.sleep(poll)
+
+    def node_names(self) -> list[str]:
+        return [f"{ns.rstrip('/')}/{name}" for name, ns in
+                self.node.get_node_names_and_namespaces()]
+
+    def wait_for_node(self, name: str, timeout: float = 30.0) -> None:
+        """Wait until a node called ``name`` (e.g. "/learner") is in the graph."""
+        full = name if name.startswith("/") else f"/{name}"
+        self.wait_until(lambda: full in self.node_names(), timeout, f"node {full}")
+
+    def client(self, srv_type: Any, name: str, timeout: float = 30.0) -> Any:
+        """A service client, returned once the service is discovered."""
+        cli = self.node.create_client(srv_type, name)
+        if not cli.wait_for_service(timeout_sec=timeout):
+            raise TimeoutError(f"service {name} not available after {timeout} s")
+        return cli
+
+    def call(self, client: Any, request: Any, timeout: float = 30.0) -> Any:
+        future = client.call_async(request)
+        done = threading.Event()
+        future.add_done_callback(lambda _f: done.set())
+        if not done.wait(timeout):
+            client.remove_pending_request(future)
+            raise TimeoutError(f"no reply from {client.srv_name} in {timeout} s")
+        return future.result()
+
+    def subscribe(self, msg_type: Any, topic: str, qos: QoSProfile | int = 10,
+                  wait_for_publishers: int = 0, timeout: float = 30.0) -> Collector:
+        """Subscribe and collect; optionally wait until ``wait_for_publishers`` are matched."""
+        collector = Collector()
+        sub = self.node.create_subscription(msg_type, topic, collector, qos)
+        collector.subscription = sub  # type: ignore[attr-defined]
+        if wait_for_publishers:
+            self.wait_until(lambda: sub.get_publisher_count() >= wait_for_publishers, timeout,
+                            f"{wait_for_publishers} publisher(s) on {topic}")
+        return collector
+
+    def publisher(self, msg_type: Any, topic: str, qos: QoSProfile | int = 10,
+                  wait_for_subscribers: int = 0, timeout: float = 30.0) -> Any:
+        """A publisher; optionally returned once ``wait_for_subscribers`` are matched."""
+        pub = self.node.create_publisher(msg_type, topic, qos)
+        if wait_for_subscribers:
+            self.wait_until(lambda: pub.get_subscription_count() >= wait_for_subscribers,
+                            timeout, f"{wait_for_subscribers} subscriber(s) on {topic}")
+        return pub
+
+
+class Launcher:
+    """Starts node processes for one test via ``ros2 run``."""
+
+    def __init__(self, ros: RosHarness, log_dir: Path) -> None:
+        self._ros = ros
+        self.group = ProcessGroup(log_dir=log_dir)
+
+    @property
+    def processes(self) -> list[ManagedProcess]:
+        return self.group.processes
+
+    def run(self, package: str, executable: str, *, name: str | None = None,
+            params: Mapping[str, Any] | None = None, remaps: Mapping[str, str] | None = None,
+            wait_node: str | None = None, timeout: float = 30.0,
+            extra: tuple[str, ...] = ()) -> ManagedProcess:
+        """Start ``ros2 run package executable`` and wait until ``wait_node`` is discovered."""
+        label = name or executable
+        proc = self.group.start(label, ros2_run(package, executable, params, remaps,
+                                                extra=extra))
+        if wait_node:
+            try:
+                self._ros.wait_until(
+                    lambda: f"/{wait_node.lstrip('/')}" in self._ros.node_names()
+                    or not proc.running(), timeout, f"node {wait_node}")
+            except TimeoutError:
+                raise TimeoutError(f"node {wait_node} of {label} not discovered in {timeout} s;"
+                                   f" log:\n{proc.log_text(LOG_TAIL_BYTES)}")
+            if not proc.running():
+                raise RuntimeError(f"{label} exited with {proc.poll()}; log:\n"
+                                   f"{proc.log_text(LOG_TAIL_BYTES)}")
+        return proc
+
+    def stop_all(self) -> None:
+        self.group.stop_all()
+
+
+@pytest.fixture(scope="session")
+def ros():
+    harness = RosHarness()
+    yield harness
+    harness.shutdown()
+
+
+@pytest.fixture
+def launch(ros, request, tmp_path):
+    launcher = Launcher(ros, tmp_path / "logs")
+    request.node.stash[_PROCS] = launcher.processes
+    yield launcher
+    launcher.stop_all()
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    outcome = yield
+    report = outcome.get_result()
+    if report.failed:
+        for proc in item.stash.get(_PROCS, []):
+            report.sections.append(
+                (f"log of {proc.name} (exit {proc.poll()})", proc.log_text(LOG_TAIL_BYTES)))
