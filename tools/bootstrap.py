@@ -17,6 +17,7 @@ nothing changed takes well under a second. Two ROS sources are supported:
 from __future__ import annotations
 
 import argparse
+import fcntl
 import hashlib
 import os
 import re
@@ -221,6 +222,10 @@ def ensure_build(env: dict[str, str], system: bool) -> None:
 
 def setup() -> None:
     t0 = time.monotonic()
+    # One set-up at a time: two concurrent colcon builds of one workspace corrupt each other.
+    STAMPS.mkdir(exist_ok=True)
+    lock_file = open(STAMPS / "lock", "w")
+    fcntl.flock(lock_file, fcntl.LOCK_EX)
     sys_env = system_ros_env()
     system = sys_env is not None
     base = sys_env if system else dict(os.environ)
