@@ -39,6 +39,11 @@ mirrored) and in the ROS prefix.
     </default>
   </default>
 
+  <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.88 0.92 0.96"
+             rgb2="0.5 0.56 0.62" width="64" height="64"/>
+  </asset>
+
   <worldbody>
     <light name="key" pos="2 -2 3.5" dir="-0.5 0.5 -1" directional="true"/>
     <geom name="floor" type="plane" size="3 3 0.05" rgba="0.55 0.6 0.65 1"/>

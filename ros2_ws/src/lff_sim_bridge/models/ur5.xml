@@ -33,6 +33,11 @@ link's inertia is that of its main geom with the link's mass (plausible, not pub
     </default>
   </default>
 
+  <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.88 0.92 0.96"
+             rgb2="0.5 0.56 0.62" width="64" height="64"/>
+  </asset>
+
   <worldbody>
     <light name="key" pos="1.5 -1.5 3" dir="-0.5 0.5 -1" directional="true"/>
     <geom name="floor" type="plane" size="3 3 0.05" rgba="0.55 0.6 0.65 1"/>
