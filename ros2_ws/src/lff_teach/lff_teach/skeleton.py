@@ -85,8 +85,10 @@ class SkeletonFrame:
         if names:
             validation.names(names, "joint_names")
         object.__setattr__(self, "joint_names", names)
-        positions = validation.float_array(self.positions, "positions", ndim=2, columns=3,
-                                           finite=False) if names else np.zeros((0, 3))
+        # A frame with nobody tracked may come with positions of shape (0,) rather than (0, 3).
+        positions = (np.zeros((0, 3)) if len(self.positions) == 0 else
+                     validation.float_array(self.positions, "positions", ndim=2, columns=3,
+                                            finite=False))
         confidence = validation.float_array(self.confidence, "confidence", ndim=1, finite=False)
         if positions.shape[0] != len(names) or confidence.shape[0] != len(names):
             raise ValueError(f"positions {positions.shape} and confidence {confidence.shape} "

@@ -291,7 +291,7 @@ class BagRecorder:
         self._state = "aborted"
         try:
             self._writer.abort()
-        except (OSError, WriterError, AssertionError):
+        except OSError:
             pass  # the storage is being thrown away; its own close errors do not matter
         shutil.rmtree(self.partial, ignore_errors=True)
 

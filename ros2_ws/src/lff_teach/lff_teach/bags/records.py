@@ -3,7 +3,7 @@ joint-state stream as arrays. No ROS types here; :mod:`lff_teach.bags.messages` 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -134,7 +134,7 @@ class JointStates:
     stamps: np.ndarray
     positions: np.ndarray
     velocities: np.ndarray | None = None
-    efforts: np.ndarray | None = field(default=None)
+    efforts: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "names", list(validation.names(self.names, "names")))
