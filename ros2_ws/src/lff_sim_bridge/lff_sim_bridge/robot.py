@@ -29,7 +29,7 @@ HOME_KEY = "home"
 _IDENTITY_POLY = np.array([0.0, 1.0, 0.0, 0.0, 0.0])
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Robot:
     """The facts of one robot model, in the order of its reported joints.
 

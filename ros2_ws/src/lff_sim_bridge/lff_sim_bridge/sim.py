@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Mapping, Sequence
 
 import mujoco
@@ -41,7 +42,7 @@ MAX_REFERENCE_LEAD = 0.1
 _IMPLICIT = (mujoco.mjtIntegrator.mjINT_IMPLICIT, mujoco.mjtIntegrator.mjINT_IMPLICITFAST)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class JointStateSample:
     """The reported joints' state at one instant (the content of a sensor_msgs/JointState).
 
@@ -90,16 +91,7 @@ class Simulation:
                  gravity_compensation: bool = True, teach_joints: Sequence[str] = (),
                  hold_gain: float = 20.0) -> None:
         self.robot = robot if isinstance(robot, Robot) else load_robot(robot)
-        self.task = get_task(task) if isinstance(task, str) else task
-        if self.task is not None and not isinstance(self.task, Task):
-            raise ValueError(f"task: expected a Task, a task name or None, got {task!r}")
-        if self.task is not None and self.task.robot != self.robot.name:
-            raise ValueError(f"task: {self.task.name!r} is a task for {self.task.robot!r}, "
-                             f"not {self.robot.name!r}")
-        if self.task is not None and not (math.isfinite(self.task.timeout)
-                                          and self.task.timeout > 0.0):
-            raise ValueError(f"task.timeout: expected a positive time in s, got "
-                             f"{self.task.timeout}")
+        self.task = _checked_task(task, self.robot)
         self.timestep, self.control_period, self._substeps = _periods(control_rate, timestep)
         self.teach_joints = self._servoed(teach_joints, "teach_joints")
         if controlled_joints is None:
@@ -295,7 +287,7 @@ class Simulation:
                 field="task.initial_position")
         return start
 
-    def _index_model(self, path: object, gravity_compensation: bool) -> None:
+    def _index_model(self, path: Path, gravity_compensation: bool) -> None:
         """Addresses of the robot's joints and servos in the compiled (scene) model."""
         model, robot = self._model, self.robot
         joint_ids = np.array([mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, j)
@@ -351,6 +343,21 @@ class Simulation:
             outcome = Outcome(success=False, failure_mode="timeout", time=float(data.time),
                               note=f"no verdict within the {task.timeout} s timeout")
         return outcome
+
+
+def _checked_task(task: Task | str | None, robot: Robot) -> Task | None:
+    """The task instance (made from its name if need be), checked against the robot."""
+    made = get_task(task) if isinstance(task, str) else task
+    if made is None:
+        return None
+    if not isinstance(made, Task):
+        raise ValueError(f"task: expected a Task, a task name or None, got {task!r}")
+    if made.robot != robot.name:
+        raise ValueError(f"task: {made.name!r} is a task for {made.robot!r}, not "
+                         f"{robot.name!r}")
+    if not (math.isfinite(made.timeout) and made.timeout > 0.0):
+        raise ValueError(f"task.timeout: expected a positive time in s, got {made.timeout}")
+    return made
 
 
 def _periods(control_rate: float, timestep: float) -> tuple[float, float, int]:

@@ -28,7 +28,7 @@ import math
 import pkgutil
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import ClassVar, Mapping
+from typing import Mapping
 
 import mujoco
 import numpy as np
@@ -87,12 +87,12 @@ class Task(abc.ABC):
     pose, and :meth:`update` once per control period until it returns an Outcome.
     """
 
-    name: ClassVar[str]
-    robot: ClassVar[str]
-    scene: ClassVar[str]
-    controlled_joints: ClassVar[tuple[str, ...]]
-    initial_position: ClassVar[Mapping[str, float]] = MappingProxyType({})
-    timeout: ClassVar[float]
+    name: str
+    robot: str
+    scene: str
+    controlled_joints: tuple[str, ...]
+    initial_position: Mapping[str, float] = MappingProxyType({})
+    timeout: float
 
     @abc.abstractmethod
     def reset(self, model: mujoco.MjModel, data: mujoco.MjData,

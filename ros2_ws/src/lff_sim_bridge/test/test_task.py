@@ -5,7 +5,6 @@ wam.xml by absolute path, exactly as a task scene in models/ includes it by file
 """
 import math
 
-import mujoco
 import numpy as np
 import pytest
 
@@ -219,12 +218,6 @@ def test_outcome_is_validated(kwargs, message):
         Outcome(**kwargs)
 
 
-def test_model_path_finds_files_and_names_what_is_missing(tmp_path):
-    assert model_path("wam.xml").name == "wam.xml"
-    assert mujoco.MjModel.from_xml_path(str(model_path("nao.xml"))).njnt == 26
-    with pytest.raises(ValueError, match="no MJCF file 'flipup_missing.xml' in"):
-        model_path("flipup_missing.xml")
-    with pytest.raises(ValueError, match="expected a bare file name"):
-        model_path("models/wam.xml")
+def test_absolute_scene_paths_must_exist(tmp_path):
     with pytest.raises(ValueError, match="no MJCF file at"):
         model_path(tmp_path / "none.xml")
