@@ -86,10 +86,10 @@ class Actor:
     noise_scale: float
 
 
-def actor(index: int, *, seed: int) -> Actor:
-    """The body and style of actor ``index`` (0 .. 11) for ``seed``."""
-    _check(index, N_ACTORS, "actor")
-    rng = np.random.default_rng([_seed(seed), 0, index])
+def actor_profile(actor: int, *, seed: int) -> Actor:
+    """The body and style of ``actor`` (0 .. 11) for ``seed``."""
+    _check(actor, N_ACTORS, "actor")
+    rng = np.random.default_rng([_seed(seed), 0, actor])
     u = rng.uniform
     return Actor(
         upper_arm=u(0.26, 0.34), forearm=u(0.23, 0.30), shoulder_half_width=u(0.15, 0.21),
@@ -108,13 +108,13 @@ def sparse_throws(*, seed: int) -> frozenset[tuple[int, int]]:
     return frozenset((int(p) // N_REPETITIONS, int(p) % N_REPETITIONS) for p in picks)
 
 
-def throw_over_head(actor_index: int, repetition: int, *, seed: int,
+def throw_over_head(actor: int, repetition: int, *, seed: int,
                     tracker_errors: bool = True) -> list[SkeletonFrame]:
     """The skeleton stream of one throw.
 
     Parameters
     ----------
-    actor_index : 0 .. 11
+    actor : 0 .. 11
     repetition : 0 .. 2
     seed : non-negative int; the same seed gives the same 36 throws (an int rather than a
         Generator because an actor's body must not depend on which throws are generated first)
@@ -126,16 +126,16 @@ def throw_over_head(actor_index: int, repetition: int, *, seed: int,
     list of SkeletonFrame
         stamps [s] from 0 at 30 fps (skipped frames missing), joints :data:`TRACKER_JOINTS`
     """
-    body = actor(actor_index, seed=seed)
+    body = actor_profile(actor, seed=seed)
     _check(repetition, N_REPETITIONS, "repetition")
-    rng = np.random.default_rng([_seed(seed), 1, actor_index, repetition])
+    rng = np.random.default_rng([_seed(seed), 1, actor, repetition])
     times, pitch, elbow, extension = _motion(body, rng)
     positions = _joint_positions(body, pitch, elbow)
     confidence = np.ones(positions.shape[:2])
     present = np.ones(positions.shape[:2], dtype=bool)
     keep = np.ones(times.size, dtype=bool)
     if tracker_errors:
-        sparse = (actor_index, repetition) in sparse_throws(seed=seed)
+        sparse = (actor, repetition) in sparse_throws(seed=seed)
         _add_tracker_errors(rng, body, times, positions, confidence, present, keep,
                             extension if sparse else None)
     return [SkeletonFrame(stamp=float(times[i]),

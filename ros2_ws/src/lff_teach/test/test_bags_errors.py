@@ -328,3 +328,31 @@ def test_metadata_this_reader_cannot_follow_is_refused(tmp_path, joint_states, i
     metadata.write_text(edit(metadata.read_text()))
     with pytest.raises(BagError, match=reason):
         read_demonstration(bag)
+
+
+def test_damaged_files_give_bag_errors_and_nothing_else(tmp_path, joint_states, info):
+    """Flipped bytes, overwritten blocks and cuts anywhere in the MCAP file or metadata.yaml:
+    the read either succeeds (the damage hit message values) or raises BagError."""
+    bag = good_bag(tmp_path, joint_states, info)
+    originals = {name: (bag / name).read_bytes() for name in ("demo.mcap", "metadata.yaml")}
+    rng = np.random.default_rng(2024)
+    failures = 0
+    for trial in range(48):
+        name = "metadata.yaml" if trial % 4 == 3 else "demo.mcap"
+        data = bytearray(originals[name])
+        if trial % 3 == 0:
+            for spot, value in zip(rng.integers(0, len(data), 8), rng.integers(0, 256, 8)):
+                data[spot] = value
+        elif trial % 3 == 1:
+            data = data[:rng.integers(0, len(data))]
+        else:
+            start = int(rng.integers(0, len(data) - 64))
+            data[start:start + 64] = rng.integers(0, 256, 64).astype(np.uint8).tobytes()
+        (bag / name).write_bytes(bytes(data))
+        try:
+            read_demonstration(bag)
+        except BagError as exc:
+            failures += 1
+            assert str(exc).startswith(f"{bag}: ")
+        (bag / name).write_bytes(originals[name])
+    assert failures > 24

@@ -208,6 +208,10 @@ def test_read_bag_gives_every_topic_generically(tmp_path, joint_states, info, ex
     assert len(contents.on("/velocity_controller/commands")) == 20
     with pytest.raises(BagError, match="has type std_msgs/msg/Float64MultiArray, expected"):
         contents.on("/velocity_controller/commands", "sensor_msgs/msg/JointState")
+    nothing = read_bag(path, topics=["/not_recorded"])
+    assert nothing.messages == {} and set(nothing.topics) == set(contents.topics)
+    with pytest.raises(BagError, match="no messages on /not_recorded"):
+        nothing.on("/not_recorded")
 
 
 def test_relabelling_rewrites_only_the_label(tmp_path, joint_states, info, skeleton_frames):

@@ -6,7 +6,6 @@ from collections.abc import Iterable, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from os import PathLike
-import struct
 from pathlib import Path
 from typing import Any, Iterator
 
@@ -157,17 +156,22 @@ def read_bag(path: str | PathLike[str], *, topics: Iterable[str] | None = None) 
         messages: dict[str, Messages] = {topic: [] for topic in declared
                                           if wanted is None or topic in wanted}
         try:
-            for connection, timestamp, data in reader.messages(connections=connections):
+            # rosbags reads every topic when given no connections: skip that case instead.
+            stream = reader.messages(connections=connections) if connections else ()
+            for connection, timestamp, data in stream:
                 entries = messages[connection.topic]
                 try:
                     message = decode_cdr(reader.typestore, data, connection.msgtype)
-                except (SerdeError, TypesysError, ValueError, IndexError, KeyError,
-                        struct.error, UnicodeDecodeError) as exc:
+                except Exception as exc:  # a damaged payload can fail the decoder any way
                     raise BagError(path, f"message {len(entries)} on {connection.topic} cannot "
-                                         f"be decoded as {connection.msgtype}: {exc}") from None
+                                         f"be decoded as {connection.msgtype}: "
+                                         f"{_describe(exc)}") from None
                 entries.append((timestamp, message))
-        except (ReaderError, AnyReaderError, EOFError, OSError) as exc:
-            raise BagError(path, f"truncated or corrupt MCAP file: {storage_file}: {exc}") from None
+        except BagError:
+            raise
+        except Exception as exc:  # likewise a damaged file can fail rosbags' MCAP parser
+            raise BagError(path, f"truncated or corrupt MCAP file: {storage_file}: "
+                                 f"{_describe(exc)}") from None
     for entries in messages.values():
         entries.sort(key=lambda entry: entry[0])
     return BagContents(path=path, topics=declared, messages=messages)
@@ -225,8 +229,9 @@ def decode_cdr(store: Typestore, data: bytes | memoryview, msgtype: str) -> Any:
     ------
     SerdeError
         not a CDR encapsulation
-    struct.error, ValueError, UnicodeDecodeError
-        the payload ends early or holds invalid values
+    Exception
+        a payload that ends early or holds invalid values fails the generated decoder with
+        whatever it hits (struct.error, UnicodeDecodeError, IndexError, ...)
     """
     view = memoryview(data)
     if len(view) < 4 or bytes(view[:2]) not in (b"\x00\x00", b"\x00\x01"):
@@ -252,8 +257,8 @@ def open_reader(path: Path) -> Iterator[tuple[AnyReader, str]]:
     reader = AnyReader([path], default_typestore=typestore())
     try:
         reader.open()
-    except (AnyReaderError, ReaderError, TypesysError, EOFError, OSError) as exc:
-        text = str(exc)
+    except Exception as exc:  # a damaged file can fail rosbags' parsers in any way
+        text = _describe(exc)
         if "metadata" in text.lower():
             raise BagError(path, f"corrupt metadata.yaml: {text}") from None
         if "hash mismatch" in text:
@@ -264,6 +269,13 @@ def open_reader(path: Path) -> Iterator[tuple[AnyReader, str]]:
         yield reader, storage_file
     finally:
         reader.close()
+
+
+def _describe(exc: Exception) -> str:
+    """An exception as one line: rosbags' own errors by message, others with their type."""
+    if isinstance(exc, (AnyReaderError, ReaderError, SerdeError, TypesysError)):
+        return str(exc)
+    return f"{type(exc).__name__}: {exc}"
 
 
 def _storage_file(path: Path, metadata_path: Path) -> str:

@@ -297,7 +297,8 @@ class BagRecorder:
 
 
 def write_demonstration(path: str | PathLike[str], joint_states: JointStates,
-                        info: DemoInfoData, *, skeleton_frames: Sequence[SkeletonFrame] = (),
+                        info: DemoInfoData, *,
+                        skeleton_frames: Sequence[SkeletonFrame] | None = None,
                         extra: Mapping[str, Sequence[tuple[int, Any]]] | None = None,
                         overwrite: bool = False) -> Path:
     """Write a complete demonstration bag from arrays (for scripts and tests).
@@ -311,7 +312,7 @@ def write_demonstration(path: str | PathLike[str], joint_states: JointStates,
     path : bag directory to create
     joint_states : the samples; ``info.joints`` must all be among its names
     info : the label
-    skeleton_frames : raw tracker frames of a skeleton demonstration
+    skeleton_frames : raw tracker frames of a skeleton demonstration (None or empty: none)
     extra : topic -> list of (log time [ns], type-store message), e.g. velocity commands on
         /velocity_controller/commands; the type comes from the messages
     overwrite : replace an existing bag
@@ -334,6 +335,7 @@ def write_demonstration(path: str | PathLike[str], joint_states: JointStates,
     if unknown:
         raise ValueError(f"info.joints {', '.join(unknown)} are not in joint_states.names "
                          f"({', '.join(joint_states.names)})")
+    skeleton_frames = list(skeleton_frames or ())
     extra = dict(extra or {})
     reserved = sorted(set(extra) & {JOINT_STATES_TOPIC, SKELETON_TOPIC, DEMO_INFO_TOPIC})
     if reserved:
