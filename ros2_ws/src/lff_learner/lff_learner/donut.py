@@ -1,0 +1,149 @@
+"""The Donut distribution: a centre-off difference of two Gaussians (000 Sect. 3.1-3.2, math.md 3).
+
+    D(x | mu, S, eps) = g N(x | mu, S / r_a^2) - (g - 1) N(x | mu, S / r_b^2),   g = gamma > 1
+
+The radii follow the exploration eps in [0, 1] along the line of 000 Eq. 15 between
+
+    r_b(0) = [g c^(D/(D+2)) - (g-1)]^(-1/D),        r_a(0) = r_b(0) c^(1/(D+2))
+    r_b(1) = sqrt(4 ln c / (lambda*^2 D (c^(2/D) - 1))),   r_a(1) = r_b(1) c^(1/D),  c = (g-1)/g
+
+so that eps = 0 gives height eta = 1 and width lambda = 0 (the base Gaussian's peak) and eps = 1
+gives eta = 0 and lambda = lambda* (math.md 3 fixes the garbled Eqs. 12 and 14). The project uses
+000's covariance convention S / r^2 for every dimension D.
+
+With q = (x - mu)^T S^-1 (x - mu), the density is (2 pi)^(-D/2) |S|^(-1/2) exp(h(q)) with the log
+profile h(q) = log(g r_a^D exp(-r_a^2 q / 2) - (g-1) r_b^D exp(-r_b^2 q / 2)), computed here in
+log space so no tail underflows.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .conditional import LOG_2PI
+from .validation import as_finite_array, check_count, check_positive
+
+GAMMA = 2.0
+LAMBDA_MAX = 3.0
+# 1 - t where the donut touches zero (eps = 1 at its centre): clamped so log and slope stay finite.
+_TINY = 1e-300
+
+
+class DonutFamily:
+    """The donuts of one dimension, gamma and maximum width, indexed by the exploration eps.
+
+    Parameters
+    ----------
+    n_dims : D >= 1
+    gamma : g > 1, the weight of the narrow component
+    lambda_max : lambda* > 0, the width at eps = 1 [standard deviations of the base Gaussian]
+    """
+
+    def __init__(self, n_dims: int, gamma: float = GAMMA, lambda_max: float = LAMBDA_MAX) -> None:
+        self.n_dims = check_count(n_dims, "n_dims")
+        self.gamma = check_positive(gamma, "gamma")
+        if self.gamma <= 1.0:
+            raise ValueError(f"gamma must be > 1, got {gamma!r}")
+        self.lambda_max = check_positive(lambda_max, "lambda_max")
+        d, g = float(self.n_dims), self.gamma
+        c = (g - 1.0) / g
+        r_b0 = (g * c ** (d / (d + 2.0)) - (g - 1.0)) ** (-1.0 / d)
+        r_b1 = math.sqrt(4.0 * math.log(c) / (self.lambda_max ** 2 * d * (c ** (2.0 / d) - 1.0)))
+        self.radii_at_0 = (r_b0 * c ** (1.0 / (d + 2.0)), r_b0)
+        self.radii_at_1 = (r_b1 * c ** (1.0 / d), r_b1)
+        self._log_c = math.log(c)
+
+    def radii(self, eps: float) -> tuple[float, float]:
+        """(r_a, r_b) at exploration ``eps`` in [0, 1] (000 Eq. 15); not validated (hot path)."""
+        (a0, b0), (a1, b1) = self.radii_at_0, self.radii_at_1
+        keep = 1.0 - eps
+        return keep * (a0 - a1) + a1, keep * (b0 - b1) + b1
+
+    def log_profile(self, q: np.ndarray, r_a: float, r_b: float) -> tuple[np.ndarray, np.ndarray]:
+        """h(q) and dh/dq for squared Mahalanobis radii ``q`` (any shape).
+
+        h(q) = log(g r_a^D) - r_a^2 q / 2 + log(1 - t),  t = c (r_b/r_a)^D exp(-(r_b^2 - r_a^2) q / 2)
+        """
+        d = self.n_dims
+        log_t = self._log_c + d * math.log(r_b / r_a) - 0.5 * (r_b * r_b - r_a * r_a) * q
+        one_minus_t = np.maximum(-np.expm1(log_t), _TINY)
+        value = math.log(self.gamma) + d * math.log(r_a) - 0.5 * r_a * r_a * q + np.log(one_minus_t)
+        slope = -0.5 * r_a * r_a + 0.5 * (r_b * r_b - r_a * r_a) * np.exp(log_t) / one_minus_t
+        return value, slope
+
+
+def _family(n_dims: int, eps: float, gamma: float, lambda_max: float) -> DonutFamily:
+    eps = float(eps)
+    if not 0.0 <= eps <= 1.0:
+        raise ValueError(f"eps must be in [0, 1], got {eps!r}")
+    return DonutFamily(n_dims, gamma, lambda_max)
+
+
+def donut_radii(n_dims: int, eps: float, gamma: float = GAMMA,
+                lambda_max: float = LAMBDA_MAX) -> tuple[float, float]:
+    """(r_a, r_b), the precision scales of the donut's two Gaussians (math.md 3).
+
+    Parameters
+    ----------
+    n_dims : D; eps : exploration in [0, 1]; gamma : g > 1; lambda_max : lambda* > 0
+    """
+    return _family(n_dims, eps, gamma, lambda_max).radii(float(eps))
+
+
+def donut_height(n_dims: int, r_a: float, r_b: float, gamma: float = GAMMA) -> float:
+    """eta = g r_a^D - (g-1) r_b^D: the donut's density at its centre over the base Gaussian's
+    (000 Eq. 7)."""
+    return gamma * r_a ** n_dims - (gamma - 1.0) * r_b ** n_dims
+
+
+def donut_width(n_dims: int, r_a: float, r_b: float, gamma: float = GAMMA) -> float:
+    """lambda, the Mahalanobis radius of the donut's maxima (000 Eq. 10):
+    lambda^2 = 2 ln[g/(g-1) (r_a/r_b)^(D+2)] / (r_a^2 - r_b^2); 0 where that is negative."""
+    arg = 2.0 * math.log(gamma / (gamma - 1.0) * (r_a / r_b) ** (n_dims + 2)) / (r_a ** 2 - r_b ** 2)
+    return math.sqrt(max(arg, 0.0))
+
+
+def _whiten(x: object, mean: object, cov: object) -> tuple[np.ndarray, np.ndarray, float, int]:
+    mean = as_finite_array(mean, "mean", ndim=1)
+    d = len(mean)
+    cov = as_finite_array(cov, "cov", shape=(d, d))
+    x = as_finite_array(x, "x")
+    if x.ndim == 0 or x.shape[-1] != d:
+        raise ValueError(f"x must have shape (..., {d}), got {x.shape}")
+    try:
+        chol = np.linalg.cholesky(cov)
+    except np.linalg.LinAlgError:
+        raise ValueError("cov must be symmetric positive definite") from None
+    diff = x - mean
+    precision_diff = np.linalg.solve(chol.T, np.linalg.solve(chol, diff.reshape(-1, d).T)).T
+    half_log_det = float(np.log(np.diag(chol)).sum())
+    return diff, precision_diff.reshape(diff.shape), half_log_det, d
+
+
+def donut_logpdf(x: object, mean: object, cov: object, eps: float, gamma: float = GAMMA,
+                 lambda_max: float = LAMBDA_MAX) -> np.ndarray:
+    """log D(x | mean, cov, eps) of points x (..., D): shape (...) [nats].
+
+    At eps = 1 the donut is exactly zero at its centre; there the log is clamped near
+    log(1e-300) instead of returning -inf."""
+    diff, precision_diff, half_log_det, d = _whiten(x, mean, cov)
+    family = _family(d, eps, gamma, lambda_max)
+    value, _ = family.log_profile((diff * precision_diff).sum(-1), *family.radii(float(eps)))
+    return value - 0.5 * d * LOG_2PI - half_log_det
+
+
+def donut_pdf(x: object, mean: object, cov: object, eps: float, gamma: float = GAMMA,
+              lambda_max: float = LAMBDA_MAX) -> np.ndarray:
+    """D(x | mean, cov, eps) of points x (..., D): shape (...)."""
+    return np.exp(donut_logpdf(x, mean, cov, eps, gamma, lambda_max))
+
+
+def donut_grad(x: object, mean: object, cov: object, eps: float, gamma: float = GAMMA,
+               lambda_max: float = LAMBDA_MAX) -> np.ndarray:
+    """Gradient of D(x | mean, cov, eps) with respect to x: shape (..., D) (000 Eq. 8)."""
+    diff, precision_diff, half_log_det, d = _whiten(x, mean, cov)
+    family = _family(d, eps, gamma, lambda_max)
+    value, slope = family.log_profile((diff * precision_diff).sum(-1), *family.radii(float(eps)))
+    density = np.exp(value - 0.5 * d * LOG_2PI - half_log_det)
+    return (2.0 * density * slope)[..., None] * precision_diff
