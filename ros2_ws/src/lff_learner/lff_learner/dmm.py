@@ -1,0 +1,114 @@
+"""The Donut Mixture Model of one query and its exploration (000 Sect. 3.3, math.md 4).
+
+    P_DMM(v | xi) = sum_k rho~_k D(v | mu~_k, S~_k, eps),   eps = 1 - 1 / (1 + ||V~[v | xi]||)
+
+Every component shares the exploration eps (it comes from the overall conditional variance), so
+one pair of radii serves the whole mixture. Log-density and gradient are evaluated for a batch of
+S candidate velocities at once, the shape the batched optimisers of :mod:`lff_learner.optimize`
+work on.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .conditional import LOG_2PI
+from .donut import GAMMA, LAMBDA_MAX, DonutFamily
+from .validation import as_finite_array, check_choice
+
+EXPLORATION_NORMS = ("max_eig", "frobenius", "trace")
+
+
+def exploration(variance: np.ndarray, norm: str = "max_eig") -> float:
+    """eps = ||V|| / (1 + ||V||) in [0, 1) for a (D, D) covariance ``V`` (normalised units).
+
+    Parameters
+    ----------
+    variance : (D, D) symmetric positive semi-definite
+    norm : ``"max_eig"`` (largest eigenvalue, the default of math.md 4), ``"frobenius"`` or
+        ``"trace"``
+    """
+    if norm == "max_eig":
+        # A 1 x 1 matrix is its own eigenvalue; eigvalsh would cost more than the whole query.
+        size = float(variance[0, 0] if len(variance) == 1 else np.linalg.eigvalsh(variance)[-1])
+    elif norm == "frobenius":
+        size = float(np.sqrt((variance * variance).sum()))
+    elif norm == "trace":
+        size = float(np.trace(variance))
+    else:
+        check_choice(norm, "exploration_norm", EXPLORATION_NORMS)
+    # Rounding can leave a PSD matrix a hair below zero.
+    size = max(size, 0.0)
+    return size / (1.0 + size)
+
+
+def component_log_norms(covariances: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Precisions S_k^-1 (K, D, D) and log normalisers -(D/2) log 2 pi - (1/2) log |S_k| (K,)
+    of (K, D, D) covariances: what a donut mixture needs that does not change with the query."""
+    chol = np.linalg.cholesky(covariances)
+    d = covariances.shape[-1]
+    inv_chol = np.linalg.inv(chol)
+    precisions = np.swapaxes(inv_chol, 1, 2) @ inv_chol
+    log_norms = -0.5 * d * LOG_2PI - np.log(np.diagonal(chol, axis1=1, axis2=2)).sum(1)
+    return precisions, log_norms
+
+
+@dataclass(frozen=True)
+class DonutMixture:
+    """P_DMM of one query in precomputed form (use :meth:`from_components` to build one).
+
+    Attributes
+    ----------
+    log_weights : (K,) log rho~_k plus component k's log normaliser
+    means : (K, D) donut centres mu~_k
+    precisions : (K, D, D) S~_k^-1
+    family : the donuts of this D, gamma and lambda*
+    r_a, r_b : radii at this query's eps
+    """
+
+    log_weights: np.ndarray
+    means: np.ndarray
+    precisions: np.ndarray
+    family: DonutFamily
+    r_a: float
+    r_b: float
+
+    @classmethod
+    def from_components(cls, weights: object, means: object, covariances: object, eps: float,
+                        gamma: float = GAMMA, lambda_max: float = LAMBDA_MAX) -> "DonutMixture":
+        """The DMM with component weights (K,), centres (K, D), covariances (K, D, D) and
+        exploration eps in [0, 1]."""
+        weights = as_finite_array(weights, "weights", ndim=1)
+        means = as_finite_array(means, "means", shape=(len(weights), None))
+        d = means.shape[1]
+        covariances = as_finite_array(covariances, "covariances", shape=(len(weights), d, d))
+        if (weights <= 0).any():
+            raise ValueError("weights must be positive")
+        if not 0.0 <= float(eps) <= 1.0:
+            raise ValueError(f"eps must be in [0, 1], got {eps!r}")
+        try:
+            precisions, log_norms = component_log_norms(covariances)
+        except np.linalg.LinAlgError:
+            raise ValueError("covariances must be symmetric positive definite") from None
+        family = DonutFamily(d, gamma, lambda_max)
+        return cls(np.log(weights / weights.sum()) + log_norms, means, precisions, family,
+                   *family.radii(float(eps)))
+
+    def log_density_and_grad(self, Z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """log P_DMM (S,) and its gradient (S, D) at S velocities ``Z`` (S, D)."""
+        diff = Z[:, None, :] - self.means                                  # (S, K, D)
+        scaled = (diff[:, :, None, :] @ self.precisions)[:, :, 0, :]       # S^-1 (v - mu)
+        value, slope = self.family.log_profile((diff * scaled).sum(-1), self.r_a, self.r_b)
+        log_parts = self.log_weights + value                              # (S, K)
+        top = log_parts.max(-1)
+        parts = np.exp(log_parts - top[:, None])
+        total = parts.sum(-1)
+        # d log P / dv = sum_k (share of component k) * h'(q_k) * 2 S_k^-1 (v - mu_k)
+        share_slope = (2.0 * slope) * parts / total[:, None]
+        return top + np.log(total), (share_slope[:, :, None] * scaled).sum(1)
+
+    def log_density(self, Z: object) -> np.ndarray:
+        """log P_DMM at velocities ``Z`` of shape (S, D): (S,)."""
+        Z = as_finite_array(Z, "Z", shape=(None, self.means.shape[1]))
+        return self.log_density_and_grad(Z)[0]

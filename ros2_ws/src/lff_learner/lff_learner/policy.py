@@ -1,0 +1,362 @@
+"""Velocity policies over a fitted state-velocity GMM, all with one call shape:
+
+    velocity, info = policy.velocity(state, previous=None)
+
+``state`` (D,) joint positions and ``velocity`` (D,) joint velocities are in physical units;
+``previous`` is the policy's previous answer (None: first step of a trajectory); ``info`` holds
+the GMR mean velocity, the exploration eps and the optimiser's iteration count.
+
+- :class:`MeanPolicy`: the GMR expectation E~[v | xi] (000 Eq. 4), learning from success.
+- :class:`DonutPolicy`: a maximum of the Donut Mixture Model (000 Eq. 16) with exploration from the
+  conditional variance, found by BFGS with Start Check and Multi-way search (002) or by gradient
+  ascent (000), warm-started from the previous answer.
+- :class:`BalancedMeanPolicy`: alpha E~[v | xi, theta+] + (1 - alpha) E~[v | xi, theta-] (001 Eq. 9).
+
+The GMMs live in standardised units (:mod:`lff_learner.scaling`): eps and the DMM maximisation are
+computed there and only the answer is mapped back. A :class:`VelocityField` holds everything that
+does not depend on the state, so a query costs a few small array operations.
+
+When Multi-way search runs (``multiway``): ``"first"`` (the default) starts the first step of a
+trajectory from the warm start and every component's conditional mean and keeps the best maximum;
+later steps ascend locally from the previous answer. 001 warns that jumping between global maxima
+from one step to the next makes jerky, unsafe velocities; the local, warm-started ascent keeps the
+trajectory on one smooth branch. ``"always"`` searches globally at every step, ``"never"`` only
+ascends from the first guess.
+
+Start Check (``start_check``) applies to fresh starts (the first guess of a trajectory and the
+Multi-way starts), not to the warm start: a warm start whose gradient vanishes is the previous
+maximum and stays. A fresh start from which the optimiser would not move (the increase its first
+step promises is below ``ftol``: a donut centre, where the gradient vanishes by symmetry) gets two extra starts, one each way along the principal axis of the
+conditional covariance, at max(lambda(eps), 1) standard deviations; all are ascended and the best
+kept.
+"""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, fields
+from typing import Any, Mapping, Protocol, Sequence
+
+import numpy as np
+
+from .conditional import mixture_moments
+from .dmm import EXPLORATION_NORMS, DonutMixture, component_log_norms, exploration
+from .donut import GAMMA, LAMBDA_MAX, DonutFamily, donut_width
+from .gmm import GaussianMixture
+from .optimize import bfgs_maximize, gradient_ascent, promised_gain
+from .scaling import Standardizer
+from .validation import (RandomState, as_finite_array, check_choice, check_count,
+                         check_positive, check_random_state)
+
+OPTIMIZERS = ("bfgs", "gradient")
+FIRST_STEPS = ("mean", "random")
+MULTIWAY = ("first", "always", "never")
+# The inverse of minus the Hessian at a donut's peak is about this many conditional variances
+# (the 1-D peak curvature stays within 0.2..0.9 per variance for eps in [0.05, 1]): BFGS's first
+# step is then close to a Newton step.
+_BFGS_METRIC_SCALE = 2.0
+# Multi-way search skips components whose peak (weight / sqrt|S~|) is below this fraction of the
+# highest: their donut is buried under the others and would only cost a start.
+_MULTIWAY_MIN_PEAK = 1e-3
+
+
+@dataclass(frozen=True)
+class PolicyOptions:
+    """Parameters of the velocity policies (validated on construction).
+
+    Attributes
+    ----------
+    lambda_max : lambda*, the donut width at eps = 1 [conditional standard deviations]
+    exploration_norm : norm of the conditional variance behind eps: "max_eig" | "frobenius" | "trace"
+    optimizer : "bfgs" (002) or "gradient" (plain gradient ascent, 000)
+    first_step : first guess of a trajectory: "mean" (E~, 001) or "random" (a draw from the
+        conditional GMM, 000)
+    multiway : when Multi-way search runs: "first" | "always" | "never" (see the module notes)
+    start_check : add moved starts next to fresh starts the optimiser would not leave (002)
+    alpha : Balanced Mean mixing ratio in [0, 1] (weight of the first class)
+    gamma : donut gamma > 1
+    exploration : None (eps from the conditional variance) or a fixed eps in [0, 1]
+    ftol : optimiser tolerance on the increase of log P_DMM its next step promises [nats]: the
+        search stops once the maximum is this close in value (flat-topped donut peaks)
+    max_iter : optimiser iteration cap (250 as in 002 Table I)
+    learning_rate : gradient-ascent step, in units of the conditional covariance
+    """
+
+    lambda_max: float = LAMBDA_MAX
+    exploration_norm: str = "max_eig"
+    optimizer: str = "bfgs"
+    first_step: str = "mean"
+    multiway: str = "first"
+    start_check: bool = True
+    alpha: float = 0.5
+    gamma: float = GAMMA
+    exploration: float | None = None
+    ftol: float = 1e-6
+    max_iter: int = 250
+    learning_rate: float = 0.1
+
+    def __post_init__(self) -> None:
+        check_positive(self.lambda_max, "lambda_max")
+        check_choice(self.exploration_norm, "exploration_norm", EXPLORATION_NORMS)
+        check_choice(self.optimizer, "optimizer", OPTIMIZERS)
+        check_choice(self.first_step, "first_step", FIRST_STEPS)
+        check_choice(self.multiway, "multiway", MULTIWAY)
+        if not isinstance(self.start_check, (bool, np.bool_)):
+            raise ValueError(f"start_check must be a bool, got {self.start_check!r}")
+        if not 0.0 <= check_positive(self.alpha, "alpha", allow_zero=True) <= 1.0:
+            raise ValueError(f"alpha must be in [0, 1], got {self.alpha!r}")
+        if check_positive(self.gamma, "gamma") <= 1.0:
+            raise ValueError(f"gamma must be > 1, got {self.gamma!r}")
+        if self.exploration is not None and not (
+                0.0 <= check_positive(self.exploration, "exploration", allow_zero=True) <= 1.0):
+            raise ValueError(f"exploration must be None or in [0, 1], got {self.exploration!r}")
+        check_positive(self.ftol, "ftol")
+        check_count(self.max_iter, "max_iter")
+        check_positive(self.learning_rate, "learning_rate")
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain JSON-ready values."""
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, values: Mapping[str, Any]) -> "PolicyOptions":
+        """Options from a mapping; unknown keys raise ValueError naming them."""
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(values) - known)
+        if unknown:
+            raise ValueError(f"unknown policy option(s) {', '.join(unknown)}; known: "
+                             f"{', '.join(sorted(known))}")
+        return cls(**dict(values))
+
+
+@dataclass(frozen=True)
+class PolicyInfo:
+    """What a velocity query found besides the velocity.
+
+    Attributes
+    ----------
+    mean_velocity : (D,) GMR expectation E~[v | xi] [physical units/s]
+    exploration : eps in [0, 1] from the conditional variance (math.md 4)
+    iterations : optimiser iterations spent (0 for the mean policies)
+    """
+
+    mean_velocity: np.ndarray
+    exploration: float
+    iterations: int
+
+
+class VelocityPolicy(Protocol):
+    """The call shape every policy shares."""
+
+    def velocity(self, state: object, previous: object = None) -> tuple[np.ndarray, PolicyInfo]:
+        ...
+
+
+class VelocityField:
+    """A state-velocity GMM (standardised units) and its scaler, prepared for velocity queries.
+
+    Parameters
+    ----------
+    mixture : fitted GaussianMixture over [xi, xidot] standardised, d = 2D
+    scaler : the Standardizer that maps physical [xi, xidot] to the mixture's units
+    """
+
+    def __init__(self, mixture: GaussianMixture, scaler: Standardizer) -> None:
+        d = mixture.n_features_in_
+        if d % 2 or len(scaler.mean_) != d:
+            raise ValueError(f"mixture and scaler must cover [state, velocity] of equal sizes; "
+                             f"got a {d}-dimensional mixture and a {len(scaler.mean_)}-dimensional "
+                             "scaler")
+        n = d // 2
+        self.n_dims = n
+        self.conditioner = mixture.conditioner(np.arange(n))
+        self.covariances = self.conditioner.covariances
+        self.precisions, self.log_norms = component_log_norms(self.covariances)
+        self._flat_covariances = self.covariances.reshape(len(self.covariances), n * n)
+        self.state_mean, self.state_scale = scaler.mean_[:n], scaler.scale_[:n]
+        self.velocity_mean, self.velocity_scale = scaler.mean_[n:], scaler.scale_[n:]
+
+    def query(self, state: np.ndarray) -> tuple[np.ndarray, ...]:
+        """For a validated physical (D,) state: log rho~ (K,), rho~ (K,), mu~ (K, D), E~ (D,) and
+        V~ (D, D), all in standardised velocity units."""
+        log_rho, means = self.conditioner.log_weights_and_means(
+            (state - self.state_mean) / self.state_scale)
+        rho = np.exp(log_rho)
+        mean, variance = mixture_moments(rho, means, self.covariances)
+        return log_rho, rho, means, mean, variance
+
+    def mean_covariance(self, rho: np.ndarray) -> np.ndarray:
+        """sum_k rho~_k S~_k (D, D): the typical spread of one component at this state."""
+        return (rho @ self._flat_covariances).reshape(self.n_dims, self.n_dims)
+
+    def to_physical(self, z: np.ndarray) -> np.ndarray:
+        return z * self.velocity_scale + self.velocity_mean
+
+    def to_standardised(self, velocity: np.ndarray) -> np.ndarray:
+        return (velocity - self.velocity_mean) / self.velocity_scale
+
+
+def _check_vector(value: object, name: str, n: int) -> np.ndarray:
+    return as_finite_array(value, name, shape=(n,))
+
+
+def _exploration(options: PolicyOptions, variance: np.ndarray) -> float:
+    if options.exploration is not None:
+        return float(options.exploration)
+    return exploration(variance, options.exploration_norm)
+
+
+class MeanPolicy:
+    """The GMR expectation E~[v | xi] (000 Eq. 4): the learning-from-success baseline.
+
+    ``previous`` is validated and otherwise unused.
+    """
+
+    def __init__(self, field: VelocityField, options: PolicyOptions | None = None) -> None:
+        self.field = field
+        self.options = options or PolicyOptions()
+
+    def velocity(self, state: object, previous: object = None) -> tuple[np.ndarray, PolicyInfo]:
+        n = self.field.n_dims
+        state = _check_vector(state, "state", n)
+        if previous is not None:
+            _check_vector(previous, "previous", n)
+        mean, variance = self.field.query(state)[3:]
+        velocity = self.field.to_physical(mean)
+        return velocity, PolicyInfo(velocity, _exploration(self.options, variance), 0)
+
+
+class DonutPolicy:
+    """A maximum of the Donut Mixture Model P_DMM(v | xi) (000 Eq. 16, math.md 4).
+
+    Parameters
+    ----------
+    field : the prepared state-velocity GMM
+    options : policy options (defaults: BFGS, Start Check, Multi-way on the first step, first
+        guess at the mean, eps from the largest eigenvalue of V~)
+    random_state : None, int or Generator for the ``first_step="random"`` draws
+
+    Notes
+    -----
+    Warm start: when ``previous`` is this policy's own last answer, the search starts from the
+    linear extrapolation of its last two answers (a predictor along the smooth path of maxima as
+    the state moves) with the last BFGS curvature estimate; otherwise from ``previous`` itself.
+    Either way it is a local ascent in the basin of the previous answer, so the memory only saves
+    iterations. A policy serves one trajectory at a time: create one per concurrent trajectory.
+    """
+
+    def __init__(self, field: VelocityField, options: PolicyOptions | None = None,
+                 random_state: RandomState = None) -> None:
+        self.field = field
+        self.options = options or PolicyOptions()
+        self.family = DonutFamily(field.n_dims, self.options.gamma, self.options.lambda_max)
+        self._rng = check_random_state(random_state)
+        # (last answer [physical], last answer, the one before or None [standardised], metric)
+        self._memory: tuple[np.ndarray, np.ndarray, np.ndarray | None, np.ndarray] | None = None
+
+    def velocity(self, state: object, previous: object = None) -> tuple[np.ndarray, PolicyInfo]:
+        field, options = self.field, self.options
+        n = field.n_dims
+        state = _check_vector(state, "state", n)
+        log_rho, rho, means, mean, variance = field.query(state)
+        eps = _exploration(options, variance)
+        r_a, r_b = self.family.radii(eps)
+        dmm = DonutMixture(log_rho + field.log_norms, means, field.precisions, self.family,
+                           r_a, r_b)
+        spread = field.mean_covariance(rho)
+        metric = _BFGS_METRIC_SCALE * spread if options.optimizer == "bfgs" else spread
+        fresh = previous is None
+        own, warm_metric = None, metric
+        if fresh:
+            first = mean if options.first_step == "mean" else self._draw(rho, means)
+        else:
+            memory = self._memory
+            if memory is not None and (previous is memory[0]
+                                       or np.array_equal(previous, memory[0])):
+                own, warm_metric = memory[1], memory[3]
+                first = own if memory[2] is None else 2.0 * own - memory[2]
+            else:
+                first = field.to_standardised(_check_vector(previous, "previous", n))
+        starts = first[None, :]
+        if options.multiway == "always" or (options.multiway == "first" and fresh):
+            peaks = dmm.log_weights
+            starts = np.concatenate([starts, means[peaks >= peaks.max()
+                                                   + np.log(_MULTIWAY_MIN_PEAK)]])
+        value, gradient = dmm.log_density_and_grad(starts)
+        if options.start_check and (fresh or len(starts) > 1):
+            starts, value, gradient = self._start_check(dmm, starts, value, gradient, fresh,
+                                                        metric, spread, r_a, r_b)
+        fun = dmm.log_density_and_grad
+        if options.optimizer == "bfgs":
+            metrics = np.empty(starts.shape + (n,))
+            metrics[...] = metric
+            metrics[0] = warm_metric
+            found = bfgs_maximize(fun, starts, value, gradient, metrics, ftol=options.ftol,
+                                  max_iter=options.max_iter)
+        else:
+            found = gradient_ascent(fun, starts, value, gradient, metric,
+                                    step=options.learning_rate, ftol=options.ftol,
+                                    max_iter=options.max_iter)
+        best = found.best()
+        answer = found.x[best]
+        velocity = field.to_physical(answer)
+        self._memory = (velocity, answer, own, found.inverse_hessian[best])
+        return velocity, PolicyInfo(field.to_physical(mean), eps, found.iterations)
+
+    def _draw(self, rho: np.ndarray, means: np.ndarray) -> np.ndarray:
+        k = self._rng.choice(len(rho), p=rho)
+        noise = self._rng.standard_normal(self.field.n_dims)
+        return means[k] + self.field.conditioner.cond_cholesky[k] @ noise
+
+    def _start_check(self, dmm: DonutMixture, starts: np.ndarray, value: np.ndarray,
+                     gradient: np.ndarray, fresh: bool, metric: np.ndarray, spread: np.ndarray,
+                     r_a: float, r_b: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        flat = promised_gain(gradient, gradient @ metric) <= self.options.ftol
+        if not fresh:
+            flat[0] = False  # the warm start continues the previous maximum: keep it
+        if not flat.any():
+            return starts, value, gradient
+        variances, axes = np.linalg.eigh(spread)
+        reach = max(donut_width(self.field.n_dims, r_a, r_b, self.options.gamma), 1.0)
+        offset = reach * np.sqrt(max(variances[-1], 0.0)) * axes[:, -1]
+        moved = np.concatenate([starts[flat] + offset, starts[flat] - offset])
+        moved_value, moved_gradient = dmm.log_density_and_grad(moved)
+        return (np.concatenate([starts, moved]), np.concatenate([value, moved_value]),
+                np.concatenate([gradient, moved_gradient]))
+
+
+class BalancedMeanPolicy:
+    """alpha E~[v | xi, theta+] + (1 - alpha) E~[v | xi, theta-] over two class models (001 Eq. 9).
+
+    Parameters
+    ----------
+    fields : the two classes' prepared GMMs (same scaler), first class weighted by alpha
+    class_weights : (2,) total data weight behind each class; the info's mean velocity and eps are
+        those of the pooled model (the two class mixtures weighted by their data), i.e. what
+        learning from success on all the data would do
+    options : alpha and exploration_norm are used
+    """
+
+    def __init__(self, fields: Sequence[VelocityField], class_weights: Sequence[float],
+                 options: PolicyOptions | None = None) -> None:
+        if len(fields) != 2 or fields[0].n_dims != fields[1].n_dims:
+            raise ValueError("fields must be two VelocityFields of the same dimension")
+        weights = as_finite_array(class_weights, "class_weights", shape=(2,))
+        if (weights <= 0).any():
+            raise ValueError("class_weights must be positive")
+        self.fields = tuple(fields)
+        self.options = options or PolicyOptions()
+        self._pool = weights / weights.sum()
+        self._mix = np.array([self.options.alpha, 1.0 - self.options.alpha])
+
+    def velocity(self, state: object, previous: object = None) -> tuple[np.ndarray, PolicyInfo]:
+        n = self.fields[0].n_dims
+        state = _check_vector(state, "state", n)
+        if previous is not None:
+            _check_vector(previous, "previous", n)
+        moments = [field.query(state)[3:] for field in self.fields]
+        class_means = np.stack([m for m, _ in moments])
+        class_vars = np.stack([v for _, v in moments])
+        pooled_mean, pooled_var = mixture_moments(self._pool, class_means, class_vars)
+        to_physical = self.fields[0].to_physical
+        velocity = to_physical(self._mix @ class_means)
+        return velocity, PolicyInfo(to_physical(pooled_mean), _exploration(self.options, pooled_var),
+                                    0)

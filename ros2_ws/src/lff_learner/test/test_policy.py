@@ -1,0 +1,251 @@
+"""Velocity policies (mean, DMM, Balanced Mean) and the DMM objective, against hand-computed
+conditionals, math.md's donut formulas written out here, dense grids and finite differences."""
+import math
+
+import numpy as np
+import pytest
+from scipy.stats import norm
+
+from lff_learner.dmm import DonutMixture, exploration
+from lff_learner.gmm import GaussianMixture
+from lff_learner.policy import (BalancedMeanPolicy, DonutPolicy, MeanPolicy, PolicyInfo,
+                                PolicyOptions, VelocityField)
+from lff_learner.scaling import Standardizer
+
+IDENTITY = Standardizer.from_parameters([0.0, 0.0], [1.0, 1.0])
+
+
+def math_md_radii(d, eps, lambda_max=3.0, g=2.0):
+    """(r_a, r_b) from math.md 3, written out independently of lff_learner.donut."""
+    c = (g - 1) / g
+    rb0 = (g * c ** (d / (d + 2)) - (g - 1)) ** (-1 / d)
+    ra0 = rb0 * c ** (1 / (d + 2))
+    rb1 = math.sqrt(4 * math.log(c) / (lambda_max ** 2 * d * (c ** (2 / d) - 1)))
+    ra1 = rb1 * c ** (1 / d)
+    return (1 - eps) * (ra0 - ra1) + ra1, (1 - eps) * (rb0 - rb1) + rb1
+
+
+def math_md_width(d, eps, g=2.0):
+    """lambda(eps), math.md 3 (000 Eq. 10)."""
+    ra, rb = math_md_radii(d, eps)
+    return math.sqrt(2 * math.log(g / (g - 1) * (ra / rb) ** (d + 2)) / (ra ** 2 - rb ** 2))
+
+
+def one_component_field():
+    """A 1-joint model, standardised units, with a non-trivial scaler."""
+    mixture = GaussianMixture.from_parameters([1.0], [[0.2, -0.3]], [[[1.0, 0.6], [0.6, 0.8]]])
+    scaler = Standardizer.from_parameters([1.5, 0.4], [0.5, 2.0])
+    return VelocityField(mixture, scaler), scaler
+
+
+def two_mode_field(weights=(0.7, 0.3)):
+    """Conditional velocity modes at +2 (heavy) and -2 (light) for every state."""
+    mixture = GaussianMixture.from_parameters(
+        list(weights), [[0.0, 2.0], [0.0, -2.0]], [np.diag([1.0, 0.1]), np.diag([1.0, 0.1])])
+    return VelocityField(mixture, IDENTITY)
+
+
+def reference_dmm_log_density(v, weights, means, variances, eps):
+    """log sum_k w_k (2 N(v | m_k, s_k / r_a^2) - N(v | m_k, s_k / r_b^2)) in 1-D, via scipy."""
+    r_a, r_b = math_md_radii(1, eps)
+    total = sum(w * (2 * norm.pdf(v, m, math.sqrt(s) / r_a) - norm.pdf(v, m, math.sqrt(s) / r_b))
+                for w, m, s in zip(weights, means, variances))
+    return np.log(total)
+
+
+def test_exploration_norms_by_hand():
+    V = np.array([[2.0, 1.0], [1.0, 2.0]])            # eigenvalues 1 and 3
+    assert exploration(V, "max_eig") == pytest.approx(3 / 4)
+    assert exploration(V, "trace") == pytest.approx(4 / 5)
+    assert exploration(V, "frobenius") == pytest.approx(math.sqrt(10) / (1 + math.sqrt(10)))
+    assert exploration(np.array([[0.25]])) == pytest.approx(0.2)
+    with pytest.raises(ValueError, match="exploration_norm"):
+        exploration(V, "spectral")
+
+
+def test_dmm_log_density_and_gradient_against_scipy_and_finite_differences():
+    weights, means, variances = [0.3, 0.7], [-1.0, 1.5], [0.4, 0.2]
+    dmm = DonutMixture.from_components(weights, np.array(means)[:, None],
+                                       np.array(variances)[:, None, None], 0.6)
+    v = np.linspace(-3, 4, 41)[:, None]
+    value, gradient = dmm.log_density_and_grad(v)
+    np.testing.assert_allclose(value, reference_dmm_log_density(v[:, 0], weights, means,
+                                                                variances, 0.6), rtol=1e-10)
+    h = 1e-6
+    numeric = (dmm.log_density(v + h) - dmm.log_density(v - h)) / (2 * h)
+    np.testing.assert_allclose(gradient[:, 0], numeric, rtol=1e-5, atol=1e-7)
+
+
+def test_dmm_gradient_in_several_dimensions_matches_finite_differences():
+    rng = np.random.default_rng(0)
+    factors = rng.normal(size=(3, 4, 4))
+    covs = factors @ np.swapaxes(factors, 1, 2) + np.eye(4)
+    dmm = DonutMixture.from_components([0.2, 0.5, 0.3], rng.normal(size=(3, 4)), covs, 0.8)
+    v = rng.normal(size=(5, 4))
+    _, gradient = dmm.log_density_and_grad(v)
+    h = 1e-6
+    numeric = np.stack([(dmm.log_density(v + h * e) - dmm.log_density(v - h * e)) / (2 * h)
+                        for e in np.eye(4)], axis=1)
+    np.testing.assert_allclose(gradient, numeric, rtol=1e-5, atol=1e-8)
+
+
+def test_one_component_gives_mean_plus_or_minus_lambda_sigma():
+    field, scaler = one_component_field()
+    state = np.array([1.8])
+    z = (state[0] - 1.5) / 0.5
+    m = -0.3 + 0.6 / 1.0 * (z - 0.2)                 # conditional mean, standardised
+    s2 = 0.8 - 0.6 ** 2 / 1.0                         # conditional variance, standardised
+    eps = s2 / (1 + s2)
+    lam = math_md_width(1, eps)
+    expected = [0.4 + 2.0 * (m + sign * lam * math.sqrt(s2)) for sign in (-1, 1)]
+    policy = DonutPolicy(field, PolicyOptions(ftol=1e-14))
+    velocity, info = policy.velocity(state)
+    assert min(abs(velocity[0] - e) for e in expected) < 1e-5
+    assert info.exploration == pytest.approx(eps, rel=1e-12)
+    assert info.mean_velocity == pytest.approx([0.4 + 2.0 * m], rel=1e-12)
+    # warm-started from either ring point, it stays there
+    for e in expected:
+        again, info = policy.velocity(state, np.array([e]))
+        assert again[0] == pytest.approx(e, abs=1e-5)
+
+
+def test_exploration_forced_to_zero_returns_the_gmr_mean():
+    rng = np.random.default_rng(3)
+    factor = rng.normal(size=(4, 4))
+    cov = factor @ factor.T + np.eye(4)
+    mean = rng.normal(size=4)
+    field = VelocityField(GaussianMixture.from_parameters([1.0], [mean], [cov]),
+                          Standardizer.from_parameters(np.zeros(4), np.ones(4)))
+    state = np.array([0.3, -0.2])
+    gmr = mean[2:] + cov[2:, :2] @ np.linalg.solve(cov[:2, :2], state - mean[:2])
+    policy = DonutPolicy(field, PolicyOptions(exploration=0.0))
+    velocity, info = policy.velocity(state)
+    np.testing.assert_allclose(velocity, gmr, atol=1e-9)
+    assert info.exploration == 0.0
+    # from a warm start elsewhere it climbs to the same (flat-topped) peak
+    spread = math.sqrt(np.linalg.eigvalsh(cov[2:, 2:] - cov[2:, :2] @ np.linalg.solve(
+        cov[:2, :2], cov[:2, 2:]))[-1])
+    velocity, _ = policy.velocity(state, gmr + 0.5 * spread)
+    np.testing.assert_allclose(velocity, gmr, atol=0.05 * spread)
+
+
+def test_bfgs_with_multiway_finds_the_global_maximum_where_gradient_ascent_stalls():
+    field = two_mode_field()
+    state, bad_start = np.array([0.0]), np.array([-2.3])       # in the light mode's basin
+    eps = exploration(np.array([[0.1 + 0.7 * 0.3 * 16.0]]))
+    grid = np.linspace(-4, 4, 80001)
+    reference = reference_dmm_log_density(grid, [0.7, 0.3], [2.0, -2.0], [0.1, 0.1], eps)
+    best = reference.max()
+
+    def value(v):
+        return reference_dmm_log_density(v, [0.7, 0.3], [2.0, -2.0], [0.1, 0.1], eps)
+
+    ascent = DonutPolicy(field, PolicyOptions(optimizer="gradient", multiway="never",
+                                              start_check=False))
+    stalled, ascent_info = ascent.velocity(state, bad_start)
+    assert stalled[0] < 0 and value(stalled[0]) < best - 0.5     # a local maximum only
+    search = DonutPolicy(field, PolicyOptions(multiway="always"))
+    found, search_info = search.velocity(state, bad_start)
+    assert value(found[0]) == pytest.approx(best, abs=1e-5)
+    assert search_info.iterations <= 10 < 30 <= ascent_info.iterations
+    plain = DonutPolicy(field, PolicyOptions(multiway="never"))
+    local, _ = plain.velocity(state, bad_start)
+    assert local[0] == pytest.approx(stalled[0], abs=1e-2)          # BFGS alone: same basin
+
+
+def test_start_check_leaves_a_donut_centre_where_plain_bfgs_stays():
+    field, _ = one_component_field()
+    state = np.array([1.5])
+    stuck = DonutPolicy(field, PolicyOptions(multiway="never", start_check=False))
+    centre, info = stuck.velocity(state)
+    assert info.iterations == 0
+    assert centre == pytest.approx(info.mean_velocity, abs=1e-12)   # the donut's minimum
+    checked = DonutPolicy(field, PolicyOptions(multiway="never", start_check=True))
+    moved, info = checked.velocity(state)
+    assert abs(moved[0] - info.mean_velocity[0]) > 0.5
+
+
+def test_random_first_steps_are_reproducible_and_reach_both_modes():
+    field = two_mode_field((0.5, 0.5))
+    options = PolicyOptions(first_step="random", multiway="never")
+    state = np.array([0.0])
+    answers = [DonutPolicy(field, options, random_state=seed).velocity(state)[0][0]
+               for seed in range(12)]
+    again = [DonutPolicy(field, options, random_state=seed).velocity(state)[0][0]
+             for seed in range(12)]
+    assert answers == again
+    assert min(answers) < -1 and max(answers) > 1
+
+
+def test_warm_start_from_a_foreign_previous_still_ascends_locally():
+    field = two_mode_field()
+    policy = DonutPolicy(field)
+    state = np.array([0.0])
+    first, _ = policy.velocity(state)
+    foreign, _ = policy.velocity(state, np.array([-2.4]))   # not the policy's own answer
+    assert foreign[0] < -1.0 < 1.0 < first[0]
+
+
+def test_mean_policy_is_the_gmr_expectation():
+    weights = np.array([0.4, 0.6])
+    means = np.array([[0.0, 1.0], [2.0, -1.0]])
+    covs = np.array([[[1.0, 0.5], [0.5, 1.0]], [[0.5, -0.2], [-0.2, 0.3]]])
+    field = VelocityField(GaussianMixture.from_parameters(weights, means, covs), IDENTITY)
+    state = 0.8
+    rho = weights * np.array([norm.pdf(state, m[0], math.sqrt(c[0, 0]))
+                              for m, c in zip(means, covs)])
+    rho /= rho.sum()
+    regressions = [m[1] + c[1, 0] / c[0, 0] * (state - m[0]) for m, c in zip(means, covs)]
+    velocity, info = MeanPolicy(field).velocity([state])
+    assert velocity[0] == pytest.approx(rho @ regressions, rel=1e-12)
+    assert info.iterations == 0 and info.mean_velocity[0] == velocity[0]
+
+
+def test_balanced_mean_mixes_the_two_class_means_with_alpha():
+    def field(mean, cov):
+        return VelocityField(GaussianMixture.from_parameters([1.0], [mean], [cov]), IDENTITY)
+
+    plus = field([0.0, 1.0], [[1.0, 0.5], [0.5, 1.0]])
+    minus = field([0.0, -1.0], [[1.0, -0.2], [-0.2, 0.5]])
+    state = 0.6
+    e_plus, e_minus = 1.0 + 0.5 * state, -1.0 - 0.2 * state
+    policy = BalancedMeanPolicy([plus, minus], [100.0, 300.0], PolicyOptions(alpha=0.3))
+    velocity, info = policy.velocity([state])
+    assert velocity[0] == pytest.approx(0.3 * e_plus + 0.7 * e_minus, rel=1e-12)
+    # the info is the pooled model's: class weights 1/4 and 3/4
+    assert info.mean_velocity[0] == pytest.approx(0.25 * e_plus + 0.75 * e_minus, rel=1e-12)
+    pooled_var = 0.25 * (1 - 0.25) + 0.75 * (0.5 - 0.04) + 0.25 * 0.75 * (e_plus - e_minus) ** 2
+    assert info.exploration == pytest.approx(pooled_var / (1 + pooled_var), rel=1e-12)
+
+
+def test_every_policy_shares_the_call_shape():
+    field, _ = one_component_field()
+    for policy in (MeanPolicy(field), DonutPolicy(field),
+                   BalancedMeanPolicy([field, field], [1.0, 1.0])):
+        velocity, info = policy.velocity(np.array([1.6]))
+        velocity, info = policy.velocity(np.array([1.61]), velocity)
+        assert velocity.shape == (1,) and isinstance(info, PolicyInfo)
+        assert 0.0 <= info.exploration < 1.0 and info.iterations >= 0
+        with pytest.raises(ValueError, match="state"):
+            policy.velocity(np.array([1.6, 0.0]))
+        with pytest.raises(ValueError, match="previous"):
+            policy.velocity(np.array([1.6]), np.array([np.nan]))
+
+
+@pytest.mark.parametrize("options, message", [
+    ({"exploration_norm": "l1"}, "exploration_norm"),
+    ({"optimizer": "newton"}, "optimizer"),
+    ({"first_step": "zero"}, "first_step"),
+    ({"multiway": True}, "multiway"),
+    ({"alpha": 1.5}, "alpha"),
+    ({"lambda_max": -1.0}, "lambda_max"),
+    ({"gamma": 1.0}, "gamma"),
+    ({"exploration": 2.0}, "exploration"),
+    ({"max_iter": 0}, "max_iter"),
+    ({"start_check": "yes"}, "start_check"),
+])
+def test_bad_options_are_refused(options, message):
+    with pytest.raises(ValueError, match=message):
+        PolicyOptions(**options)
+    with pytest.raises(ValueError, match="unknown"):
+        PolicyOptions.from_dict({"lambda": 3.0})
