@@ -1,0 +1,356 @@
+"""The learned model: scaler, mixtures and policy options, fitted, updated, saved and loaded.
+
+:func:`fit_model` turns a :class:`~lff_learner.dataset.Dataset` into a :class:`LearnedModel`;
+``model.policy()`` serves velocities, ``model.update(...)`` merges a trial (sample-and-merge,
+000 Sect. 3.3.1), ``model.save(path)`` / ``LearnedModel.load(path)`` keep it in one ``.npz`` file
+(numpy arrays plus a JSON metadata entry, written atomically).
+
+Methods: ``"dmm"`` (Donut Mixture Model, 000), ``"mean"`` (GMR expectation, learning from success)
+and ``"balanced"`` (Balanced Mean over two classes, 001). For ``"balanced"`` the two classes are
+the two distinct ``failure_mode`` labels of the demonstrations, in sorted order (``alpha`` weights
+the first); each class gets its own mixture, all share one scaler.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+import zipfile
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any, Iterable, Sequence
+
+import numpy as np
+
+from .dataset import Dataset, trajectory_points
+from .gmm import GaussianMixture, select_by_bic
+from .policy import (BalancedMeanPolicy, DonutPolicy, MeanPolicy, PolicyOptions, VelocityField,
+                     VelocityPolicy)
+from .rollout import DURATION_FACTOR
+from .scaling import Standardizer
+from .update import sample_and_merge
+from .validation import RandomState, check_choice, check_random_state
+
+METHODS = ("dmm", "mean", "balanced")
+FILE_FORMAT = "lff_learner.model/1"
+# Hyper-parameters and fit statistics of each mixture kept in the metadata.
+_MIXTURE_PARAMS = ("reg_covar", "tol", "max_iter")
+_MIXTURE_STATS = ("n_iter_", "converged_", "log_likelihood_", "total_weight_", "n_points_")
+
+
+@dataclass(frozen=True, eq=False)
+class LearnedModel:
+    """Everything needed to serve velocities for some joints.
+
+    Attributes
+    ----------
+    joints : joint names, the order of state and velocity vectors
+    method : "dmm" | "mean" | "balanced"
+    scaler : standardisation of [xi, xidot] (physical units <-> the mixtures' units)
+    mixtures : one GaussianMixture (dmm, mean) or two, one per class (balanced), standardised units
+    classes : the failure_mode label of each mixture ("" for dmm and mean)
+    options : the policies' parameters
+    dt : sample period of the demonstrations [s]
+    max_duration : duration of the longest demonstrated motion [s]
+    smoothing, rest_speed : the dataset settings, applied to trials too
+    reward_weighted : points were weighted by their trajectory's reward (000 Sect. 4.3); updates
+        then need a reward
+    n_updates : sample-and-merge updates since the fit
+    bic_tables : per mixture, {K: BIC} of the model selection (physical units, like ``bic``)
+    last_update : what the last update merged (success, failure_mode, class, reward, weight,
+        n_points), None before the first
+    """
+
+    joints: tuple[str, ...]
+    method: str
+    scaler: Standardizer
+    mixtures: tuple[GaussianMixture, ...]
+    classes: tuple[str, ...]
+    options: PolicyOptions
+    dt: float
+    max_duration: float
+    smoothing: float
+    rest_speed: float
+    reward_weighted: bool
+    n_updates: int
+    bic_tables: tuple[dict[int, float], ...]
+    last_update: dict[str, Any] | None = None
+
+    def __post_init__(self) -> None:
+        check_choice(self.method, "method", METHODS)
+        expected = 2 if self.method == "balanced" else 1
+        if len(self.mixtures) != expected or len(self.classes) != expected:
+            raise ValueError(f"method {self.method!r} needs {expected} mixture(s) and class "
+                             f"label(s), got {len(self.mixtures)} and {len(self.classes)}")
+        if len(self.scaler.mean_) != 2 * len(self.joints):
+            raise ValueError(f"the scaler covers {len(self.scaler.mean_)} dims; {len(self.joints)} "
+                             "joints need twice as many")
+        # Everything that does not change with the state, computed once per model.
+        object.__setattr__(self, "_fields",
+                           tuple(VelocityField(m, self.scaler) for m in self.mixtures))
+
+    # -- summary -----------------------------------------------------------------------------
+
+    @property
+    def n_dims(self) -> int:
+        return len(self.joints)
+
+    @property
+    def n_components(self) -> int:
+        """K, summed over the mixtures."""
+        return sum(m.n_components for m in self.mixtures)
+
+    @property
+    def n_points(self) -> int:
+        """Points the mixtures were last fitted on (after an update: draws plus the trial)."""
+        return sum(m.n_points_ for m in self.mixtures)
+
+    @property
+    def total_weight(self) -> float:
+        """Sum of the point weights behind the model (N, or the accrued reward)."""
+        return float(sum(m.total_weight_ for m in self.mixtures))
+
+    @property
+    def log_likelihood(self) -> float:
+        """Weighted log-likelihood of the data last fitted, in physical units [nats]."""
+        jacobian = self.scaler.log_jacobian()
+        return float(sum(m.log_likelihood_ + m.total_weight_ * jacobian for m in self.mixtures))
+
+    @property
+    def bic(self) -> float:
+        """BIC of the mixtures on their last fitted data (math.md 1), physical units."""
+        return -2.0 * self.log_likelihood + sum(m.n_parameters() * math.log(m.total_weight_)
+                                                for m in self.mixtures)
+
+    @property
+    def max_rollout_duration(self) -> float:
+        """1.5 x the longest demonstration [s] (001)."""
+        return DURATION_FACTOR * self.max_duration
+
+    # -- serving -----------------------------------------------------------------------------
+
+    def policy(self, random_state: RandomState = None) -> VelocityPolicy:
+        """A policy with ``velocity(state, previous=None) -> (velocity, info)``, physical units.
+
+        Cheap to create (the model holds the precomputed fields); one per trajectory served at a
+        time. ``random_state`` seeds the DMM's random first steps."""
+        fields = self._fields  # type: ignore[attr-defined]
+        if self.method == "dmm":
+            return DonutPolicy(fields[0], self.options, random_state)
+        if self.method == "mean":
+            return MeanPolicy(fields[0], self.options)
+        return BalancedMeanPolicy(fields, [m.total_weight_ for m in self.mixtures], self.options)
+
+    # -- updating ----------------------------------------------------------------------------
+
+    def update(self, trajectory_positions: object, dt_or_stamps: object, *, success: bool = False,
+               failure_mode: str = "", reward: float = math.nan, weight: float = 1.0,
+               random_state: RandomState = None) -> "LearnedModel":
+        """A new model with one trial merged in (this one is unchanged); ``n_updates`` + 1.
+
+        Parameters
+        ----------
+        trajectory_positions : (T, D) the trial's joint positions [rad]
+        dt_or_stamps : sample period [s] or (T,) stamps [s]
+        success : the trial's label (recorded in ``last_update``; every trial is merged)
+        failure_mode : the trial's class for "balanced"; a label that matches neither class (or
+            "") sends the trial to the nearer class: the one whose GMR mean velocity, along the
+            trial's states, is closer to the trial's velocities (mean squared difference,
+            standardised units)
+        reward : the trial's reward in [0, 1] (000 Sect. 4.3); NaN: unweighted. Required for a
+            reward-weighted model
+        weight : multiplier of the trial's point weights (human grades), >= 0
+        random_state : None, int or Generator for the draws from the model
+
+        Raises
+        ------
+        ValueError
+            Wrong joint count, a trial too short or never moving, bad reward or weight.
+        """
+        points, _ = trajectory_points(trajectory_positions, dt_or_stamps, smoothing=self.smoothing,
+                                      rest_speed=self.rest_speed, name="trial")
+        if points.shape[1] != 2 * self.n_dims:
+            raise ValueError(f"trial positions must have {self.n_dims} columns (joints "
+                             f"{', '.join(self.joints)}), got {points.shape[1] // 2}")
+        reward = float(reward)
+        if self.reward_weighted and math.isnan(reward):
+            raise ValueError("this model was fitted reward-weighted: give the trial's reward")
+        if not (math.isnan(reward) or 0.0 <= reward <= 1.0):
+            raise ValueError(f"reward must be in [0, 1] or NaN, got {reward!r}")
+        standardised = self.scaler.transform(points)
+        target = self._class_of(failure_mode, standardised)
+        mixtures = list(self.mixtures)
+        mixtures[target] = sample_and_merge(mixtures[target], standardised,
+                                            check_random_state(random_state),
+                                            None if math.isnan(reward) else reward, weight)
+        record = {"success": bool(success), "failure_mode": str(failure_mode),
+                  "class": self.classes[target], "reward": reward, "weight": float(weight),
+                  "n_points": len(points)}
+        return replace(self, mixtures=tuple(mixtures), n_updates=self.n_updates + 1,
+                       last_update=record)
+
+    def _class_of(self, failure_mode: str, standardised: np.ndarray) -> int:
+        if failure_mode in self.classes:
+            return self.classes.index(failure_mode)
+        n = self.n_dims
+        states, velocities = standardised[:, :n], standardised[:, n:]
+        misfit = [np.mean((m.condition(np.arange(n), states).mean() - velocities) ** 2)
+                  for m in self.mixtures]
+        return int(np.argmin(misfit))
+
+    # -- persistence -------------------------------------------------------------------------
+
+    def save(self, path: str | os.PathLike) -> None:
+        """Write the model to one .npz file, atomically (a temporary file then a rename)."""
+        path = Path(path)
+        arrays = {"scaler_mean": self.scaler.mean_, "scaler_scale": self.scaler.scale_}
+        for i, m in enumerate(self.mixtures):
+            arrays.update({f"mixture{i}_weights": m.weights_, f"mixture{i}_means": m.means_,
+                           f"mixture{i}_covariances": m.covariances_})
+        metadata = {
+            "format": FILE_FORMAT, "joints": list(self.joints), "method": self.method,
+            "classes": list(self.classes), "options": self.options.to_dict(), "dt": self.dt,
+            "max_duration": self.max_duration, "smoothing": self.smoothing,
+            "rest_speed": self.rest_speed, "reward_weighted": self.reward_weighted,
+            "n_updates": self.n_updates,
+            "bic_tables": [{str(k): v for k, v in t.items()} for t in self.bic_tables],
+            "last_update": self.last_update,
+            "mixtures": [{**{p: getattr(m, p) for p in _MIXTURE_PARAMS},
+                          **{s: _plain(getattr(m, s)) for s in _MIXTURE_STATS}}
+                         for m in self.mixtures],
+        }
+        arrays["metadata"] = np.array(json.dumps(metadata))
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+        try:
+            with os.fdopen(fd, "wb") as handle:
+                np.savez(handle, **arrays)
+                handle.flush()
+                os.fsync(handle.fileno())
+            os.replace(tmp, path)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+
+    @classmethod
+    def load(cls, path: str | os.PathLike) -> "LearnedModel":
+        """Read a model written by :meth:`save`; a missing, corrupt or foreign file raises
+        ValueError naming it."""
+        path = Path(path)
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                arrays = {key: data[key] for key in data.files}
+            metadata = json.loads(str(arrays.pop("metadata")))
+            if metadata.get("format") != FILE_FORMAT:
+                raise ValueError(f"format {metadata.get('format')!r}, expected {FILE_FORMAT!r}")
+            scaler = Standardizer.from_parameters(arrays["scaler_mean"], arrays["scaler_scale"])
+            mixtures = tuple(_mixture(arrays, i, entry)
+                             for i, entry in enumerate(metadata["mixtures"]))
+            return cls(
+                joints=tuple(metadata["joints"]), method=metadata["method"], scaler=scaler,
+                mixtures=mixtures, classes=tuple(metadata["classes"]),
+                options=PolicyOptions.from_dict(metadata["options"]), dt=float(metadata["dt"]),
+                max_duration=float(metadata["max_duration"]),
+                smoothing=float(metadata["smoothing"]), rest_speed=float(metadata["rest_speed"]),
+                reward_weighted=bool(metadata["reward_weighted"]),
+                n_updates=int(metadata["n_updates"]),
+                bic_tables=tuple({int(k): float(v) for k, v in t.items()}
+                                 for t in metadata["bic_tables"]),
+                last_update=metadata["last_update"])
+        except (OSError, ValueError, KeyError, TypeError, AttributeError, zipfile.BadZipFile,
+                json.JSONDecodeError) as exc:
+            raise ValueError(f"{path} is not a readable lff_learner model file: {exc}") from None
+
+
+def _plain(value: Any) -> Any:
+    return value.item() if isinstance(value, np.generic) else value
+
+
+def _mixture(arrays: dict[str, np.ndarray], i: int, entry: dict[str, Any]) -> GaussianMixture:
+    mixture = GaussianMixture.from_parameters(
+        arrays[f"mixture{i}_weights"], arrays[f"mixture{i}_means"],
+        arrays[f"mixture{i}_covariances"], **{p: entry[p] for p in _MIXTURE_PARAMS})
+    for stat in _MIXTURE_STATS:
+        setattr(mixture, stat, entry[stat])
+    return mixture
+
+
+def _column_names(joints: Sequence[str]) -> list[str]:
+    return [f"position of {j}" for j in joints] + [f"velocity of {j}" for j in joints]
+
+
+def fit_model(dataset: Dataset, joints: Sequence[str], method: str = "dmm", *,
+              k_range: Iterable[int] = range(1, 9), n_init: int = 5,
+              random_state: RandomState = None, reward_weighted: bool = False,
+              **policy_options: Any) -> LearnedModel:
+    """Fit the model of ``method`` to a dataset: standardise, then select K by BIC.
+
+    Parameters
+    ----------
+    dataset : from :func:`~lff_learner.dataset.build_dataset`
+    joints : D joint names, in the dataset's column order
+    method : "dmm" | "mean" | "balanced"
+    k_range : candidate component counts; n_init : K-means restarts per K
+    random_state : None, int or Generator; one stream serves every fit
+    reward_weighted : weight each point by its demonstration's reward (000 Sect. 4.3); every
+        demonstration then needs a reward
+    **policy_options : fields of :class:`~lff_learner.policy.PolicyOptions` (lambda_max,
+        exploration_norm, optimizer, first_step, multiway, start_check, alpha, ...)
+
+    Raises
+    ------
+    ValueError
+        Bad joints, method or options; missing rewards; for "balanced" anything but exactly two
+        distinct non-empty failure_mode labels on all demonstrations; and the fitting errors
+        (constant signals, too few points).
+    """
+    if not isinstance(dataset, Dataset):
+        raise ValueError(f"dataset must be a Dataset, got {type(dataset).__name__}")
+    joints = tuple(str(j) for j in joints)
+    if len(joints) != dataset.n_dims or len(set(joints)) != len(joints):
+        raise ValueError(f"joints must be {dataset.n_dims} distinct names, got {list(joints)}")
+    check_choice(method, "method", METHODS)
+    options = PolicyOptions.from_dict(policy_options)
+    weights = dataset.weights
+    if reward_weighted:
+        missing = sorted({dataset.names[i] for i in dataset.demo_index[np.isnan(dataset.rewards)]})
+        if missing:
+            raise ValueError(f"reward_weighted needs a reward on every demonstration; none on "
+                             f"{', '.join(missing)}")
+        weights = weights * dataset.rewards
+        if not weights.sum() > 0:
+            raise ValueError("reward_weighted: every demonstration has zero reward or weight")
+    scaler = Standardizer().fit(dataset.X, weights, columns=_column_names(joints))
+    Z = scaler.transform(dataset.X)
+    if method == "balanced":
+        classes = _balanced_classes(dataset)
+        masks = [dataset.labels == c for c in classes]
+    else:
+        classes, masks = ("",), [np.ones(len(Z), dtype=bool)]
+    rng = check_random_state(random_state)
+    k_range = list(k_range)
+    mixtures, tables = [], []
+    jacobian = scaler.log_jacobian()
+    for mask in masks:
+        mixture, table = select_by_bic(Z[mask], weights[mask], k_range, n_init, rng)
+        mixtures.append(mixture)
+        # The same constant shift as LearnedModel.log_likelihood, so the table matches ``bic``.
+        tables.append({k: b - 2.0 * mixture.total_weight_ * jacobian for k, b in table.items()})
+    return LearnedModel(joints=joints, method=method, scaler=scaler, mixtures=tuple(mixtures),
+                        classes=classes, options=options, dt=dataset.dt,
+                        max_duration=dataset.max_duration, smoothing=dataset.smoothing,
+                        rest_speed=dataset.rest_speed, reward_weighted=bool(reward_weighted),
+                        n_updates=0, bic_tables=tuple(tables))
+
+
+def _balanced_classes(dataset: Dataset) -> tuple[str, str]:
+    labels = sorted({str(label) for label in dataset.labels})
+    unlabelled = sorted({dataset.names[i] for i in dataset.demo_index[dataset.labels == ""]})
+    if unlabelled:
+        raise ValueError("balanced needs a failure_mode on every demonstration; none on "
+                         f"{', '.join(unlabelled)}")
+    if len(labels) != 2:
+        raise ValueError(f"balanced needs exactly two distinct failure_mode labels, got "
+                         f"{labels}")
+    return labels[0], labels[1]

@@ -1,0 +1,64 @@
+"""Sample-and-merge: the constant-cost model update after a trial (000 Sect. 3.3.1 and 4.3).
+
+From a mixture theta fitted on data of total weight N (the point count, or with rewards the
+accrued total reward) and a new trial of N' points:
+
+1. draw M = max(N', p) points from theta (p: its free parameters, so EM stays well posed with a
+   short trial) and give each the weight N / M, so together they stand for all the old data;
+2. add the trial's points, each with weight ``weight`` x reward (reward 1 when not given);
+3. run weighted EM from theta with K held.
+
+The EM works on M + N' points whatever the number of earlier trials, so the cost of an update does
+not grow with the history. With rewards (000 Sect. 4.3) every point carries its trajectory's reward
+and the model's total weight is the reward accrued, which is what replaces N.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .gmm import GaussianMixture
+from .validation import RandomState, as_finite_array, check_positive, check_random_state
+
+
+def sample_and_merge(model: GaussianMixture, trajectory_points: object, random_state: RandomState,
+                     reward: float | None = None, weight: float = 1.0) -> GaussianMixture:
+    """A new mixture that has merged one trial into ``model`` (which is left unchanged).
+
+    Parameters
+    ----------
+    model : fitted GaussianMixture with ``total_weight_`` > 0 (fitted on data)
+    trajectory_points : (N', d) the trial's points, in the model's units
+    random_state : None, int or Generator for the draws from the model
+    reward : the trial's reward >= 0 (000 Sect. 4.3), None (or NaN) for the unweighted update
+    weight : extra multiplier >= 0 of the trial's point weights (human grades)
+
+    Returns
+    -------
+    GaussianMixture with the same K and hyper-parameters, ``total_weight_`` = N + N' x weight x
+    reward, fitted on the M + N' merged points
+    """
+    if not hasattr(model, "means_"):
+        raise ValueError("model must be a fitted GaussianMixture")
+    if not model.total_weight_ > 0:
+        raise ValueError("model carries no data weight (total_weight_ is 0): fit it on data "
+                         "before merging trials into it")
+    d = model.n_features_in_
+    points = as_finite_array(trajectory_points, "trajectory_points", shape=(None, d))
+    if len(points) == 0:
+        raise ValueError("trajectory_points must hold at least one point")
+    if reward is not None and math.isnan(reward):
+        reward = None
+    scale = check_positive(weight, "weight", allow_zero=True)
+    if reward is not None:
+        scale *= check_positive(reward, "reward", allow_zero=True)
+    rng = check_random_state(random_state)
+    n_draws = max(len(points), model.n_parameters())
+    drawn, _ = model.sample(n_draws, rng)
+    merged = np.vstack([drawn, points])
+    weights = np.concatenate([np.full(n_draws, model.total_weight_ / n_draws),
+                              np.full(len(points), scale)])
+    params = model.get_params()
+    params["init"] = model
+    return GaussianMixture(**params).fit(merged, weights)
