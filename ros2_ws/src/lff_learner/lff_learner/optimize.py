@@ -138,5 +138,4 @@ def gradient_ascent(fun: Objective, x: np.ndarray, value: np.ndarray, gradient: 
         x = np.where(active[:, None], x + direction, x)
         value = np.where(active, trial_value, value)
         gradient = np.where(active[:, None], trial_gradient, gradient)
-    return Maxima(x, value, gradient, iterations,
-                  np.array(np.broadcast_to(metric, x.shape + x.shape[1:])))
+    return Maxima(x, value, gradient, iterations, np.broadcast_to(metric, x.shape + x.shape[1:]))

@@ -75,7 +75,10 @@ class PolicyOptions:
     gamma : donut gamma > 1
     exploration : None (eps from the conditional variance) or a fixed eps in [0, 1]
     ftol : optimiser tolerance on the increase of log P_DMM its next step promises [nats]: the
-        search stops once the maximum is this close in value (flat-topped donut peaks)
+        search stops once the density is within this fraction of a local maximum (1e-4: 0.01 %);
+        the next control step continues the ascent from there. Flat-topped peaks (small eps) and
+        the ring of maxima a donut has for D > 1 make tighter values cost iterations for
+        velocity changes nobody can measure
     max_iter : optimiser iteration cap (250 as in 002 Table I)
     learning_rate : gradient-ascent step, in units of the conditional covariance
     """
@@ -89,7 +92,7 @@ class PolicyOptions:
     alpha: float = 0.5
     gamma: float = GAMMA
     exploration: float | None = None
-    ftol: float = 1e-6
+    ftol: float = 1e-4
     max_iter: int = 250
     learning_rate: float = 0.1
 
@@ -238,9 +241,10 @@ class DonutPolicy:
     -----
     Warm start: when ``previous`` is this policy's own last answer, the search starts from the
     linear extrapolation of its last two answers (a predictor along the smooth path of maxima as
-    the state moves) with the last BFGS curvature estimate; otherwise from ``previous`` itself.
-    Either way it is a local ascent in the basin of the previous answer, so the memory only saves
-    iterations. A policy serves one trajectory at a time: create one per concurrent trajectory.
+    the state moves), with BFGS's last estimate of the curvature; otherwise from ``previous``
+    itself. Either way it is a local ascent in the
+    basin of the previous answer, so the memory only saves iterations. A policy serves one
+    trajectory at a time: create one per concurrent trajectory.
     """
 
     def __init__(self, field: VelocityField, options: PolicyOptions | None = None,

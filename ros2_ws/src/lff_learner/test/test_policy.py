@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from scipy.stats import norm
+from scipy.stats import multivariate_normal, norm
 
 from lff_learner.dmm import DonutMixture, exploration
 from lff_learner.gmm import GaussianMixture
@@ -122,11 +122,19 @@ def test_exploration_forced_to_zero_returns_the_gmr_mean():
     velocity, info = policy.velocity(state)
     np.testing.assert_allclose(velocity, gmr, atol=1e-9)
     assert info.exploration == 0.0
-    # from a warm start elsewhere it climbs to the same (flat-topped) peak
-    spread = math.sqrt(np.linalg.eigvalsh(cov[2:, 2:] - cov[2:, :2] @ np.linalg.solve(
-        cov[:2, :2], cov[:2, 2:]))[-1])
-    velocity, _ = policy.velocity(state, gmr + 0.5 * spread)
-    np.testing.assert_allclose(velocity, gmr, atol=0.05 * spread)
+    # From a warm start elsewhere it climbs onto the same peak, which is flat-topped at eps = 0:
+    # the density there is within the optimiser's tolerance (1e-4 nats) of the peak's.
+    cond = cov[2:, 2:] - cov[2:, :2] @ np.linalg.solve(cov[:2, :2], cov[:2, 2:])
+    r_a, r_b = math_md_radii(2, 0.0)
+
+    def log_donut(v):
+        return math.log(2 * multivariate_normal(gmr, cond / r_a ** 2).pdf(v)
+                        - multivariate_normal(gmr, cond / r_b ** 2).pdf(v))
+
+    start = gmr + 0.5 * math.sqrt(np.linalg.eigvalsh(cond)[-1])
+    velocity, _ = policy.velocity(state, start)
+    assert log_donut(velocity) > log_donut(start) + 0.01
+    assert log_donut(velocity) == pytest.approx(log_donut(gmr), abs=1e-3)
 
 
 def test_bfgs_with_multiway_finds_the_global_maximum_where_gradient_ascent_stalls():
@@ -150,7 +158,7 @@ def test_bfgs_with_multiway_finds_the_global_maximum_where_gradient_ascent_stall
     assert search_info.iterations <= 10 < 30 <= ascent_info.iterations
     plain = DonutPolicy(field, PolicyOptions(multiway="never"))
     local, _ = plain.velocity(state, bad_start)
-    assert local[0] == pytest.approx(stalled[0], abs=1e-2)          # BFGS alone: same basin
+    assert local[0] < 0 and value(local[0]) < best - 0.5            # BFGS alone: same basin
 
 
 def test_start_check_leaves_a_donut_centre_where_plain_bfgs_stays():
