@@ -9,10 +9,11 @@ Usage (after ``source env.sh``)::
 Data: synthetic demonstration-like motions at 500 Hz: minimum-jerk strokes of 1.5 s, two "too
 little" attempts (amplitudes 1.0 and 1.1 rad) and two "too much" ones (1.4 and 1.5 rad), scaled
 per joint, the joints slightly out of step, with 2e-4 rad encoder noise (two attempts per class
-so that Balanced Mean's K = 8 per class has more points than parameters at D = 7). The model is ``fit_model(..., k_range=[8])``: K = 8 in standardised
-units. Each policy is then rolled out in-process from both demonstrations' start and from
-perturbed starts; every call after the first of a trajectory is a warm-started single call, the
-500 Hz case the learner node serves. Printed per method: calls, wall-clock p50 / p99 / max [ms],
+so that Balanced Mean's K = 8 per class has more points than parameters at D = 7). The model
+is ``fit_model(..., k_range=[8])``: K = 8 in standardised units. Each policy is then rolled out
+in-process from the demonstrations' starts and from perturbed starts; every call after the
+first of a trajectory is a warm-started single call, the 500 Hz case the learner node serves.
+Printed per method: calls, wall-clock p50 / p99 / max [ms],
 CPU time of the calling thread p50 / p99 [ms] (not counting time the process spent preempted),
 the first call of a trajectory (Multi-way search) p50 [ms], and the optimiser iterations.
 

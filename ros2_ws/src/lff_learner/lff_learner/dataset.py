@@ -91,8 +91,8 @@ def check_stamps(stamps_or_dt: object, n_samples: int, name: str) -> np.ndarray:
     steps = np.diff(stamps)
     if (steps <= 0).any():
         i = int(np.flatnonzero(steps <= 0)[0])
-        raise ValueError(f"{name} stamps must increase strictly; stamp {i + 1} ({stamps[i + 1]:g} s) "
-                         f"is not after stamp {i} ({stamps[i]:g} s)")
+        raise ValueError(f"{name} stamps must increase strictly; stamp {i + 1} "
+                         f"({stamps[i + 1]:g} s) is not after stamp {i} ({stamps[i]:g} s)")
     return stamps
 
 

@@ -63,7 +63,8 @@ class DonutFamily:
     def log_profile(self, q: np.ndarray, r_a: float, r_b: float) -> tuple[np.ndarray, np.ndarray]:
         """h(q) and dh/dq for squared Mahalanobis radii ``q`` (any shape).
 
-        h(q) = log(g r_a^D) - r_a^2 q / 2 + log(1 - t),  t = c (r_b/r_a)^D exp(-(r_b^2 - r_a^2) q / 2)
+        h(q) = log(g r_a^D) - r_a^2 q / 2 + log(1 - t)
+        t    = c (r_b / r_a)^D exp(-(r_b^2 - r_a^2) q / 2)
         """
         d = self.n_dims
         log_t = self._log_c + d * math.log(r_b / r_a) - 0.5 * (r_b * r_b - r_a * r_a) * q
@@ -100,7 +101,8 @@ def donut_height(n_dims: int, r_a: float, r_b: float, gamma: float = GAMMA) -> f
 def donut_width(n_dims: int, r_a: float, r_b: float, gamma: float = GAMMA) -> float:
     """lambda, the Mahalanobis radius of the donut's maxima (000 Eq. 10):
     lambda^2 = 2 ln[g/(g-1) (r_a/r_b)^(D+2)] / (r_a^2 - r_b^2); 0 where that is negative."""
-    arg = 2.0 * math.log(gamma / (gamma - 1.0) * (r_a / r_b) ** (n_dims + 2)) / (r_a ** 2 - r_b ** 2)
+    ratio = gamma / (gamma - 1.0) * (r_a / r_b) ** (n_dims + 2)
+    arg = 2.0 * math.log(ratio) / (r_a ** 2 - r_b ** 2)
     return math.sqrt(max(arg, 0.0))
 
 

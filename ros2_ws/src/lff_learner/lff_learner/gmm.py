@@ -166,7 +166,8 @@ class GaussianMixture:
                                  f"{X.shape[1]}")
             return [(source.weights_, source.means_, source.covariances_)]
         if self.init != "kmeans":
-            raise ValueError(f"init must be 'kmeans' or a fitted GaussianMixture, got {self.init!r}")
+            raise ValueError("init must be 'kmeans' or a fitted GaussianMixture, "
+                             f"got {self.init!r}")
         n_init = check_count(self.n_init, "n_init")
         rng = check_random_state(self.random_state)
         # Seeding on per-dimension standardised data keeps a dimension measured in large units

@@ -10,7 +10,8 @@ the GMR mean velocity, the exploration eps and the optimiser's iteration count.
 - :class:`DonutPolicy`: a maximum of the Donut Mixture Model (000 Eq. 16) with exploration from the
   conditional variance, found by BFGS with Start Check and Multi-way search (002) or by gradient
   ascent (000), warm-started from the previous answer.
-- :class:`BalancedMeanPolicy`: alpha E~[v | xi, theta+] + (1 - alpha) E~[v | xi, theta-] (001 Eq. 9).
+- :class:`BalancedMeanPolicy`: alpha E~[v | xi, theta+] + (1 - alpha) E~[v | xi, theta-]
+  (001 Eq. 9).
 
 The GMMs live in standardised units (:mod:`lff_learner.scaling`): eps and the DMM maximisation are
 computed there and only the answer is mapped back. A :class:`VelocityField` holds everything that
@@ -26,9 +27,9 @@ ascends from the first guess.
 Start Check (``start_check``) applies to fresh starts (the first guess of a trajectory and the
 Multi-way starts), not to the warm start: a warm start whose gradient vanishes is the previous
 maximum and stays. A fresh start from which the optimiser would not move (the increase its first
-step promises is below ``ftol``: a donut centre, where the gradient vanishes by symmetry) gets two extra starts, one each way along the principal axis of the
-conditional covariance, at max(lambda(eps), 1) standard deviations; all are ascended and the best
-kept.
+step promises is below ``ftol``: a donut centre, where the gradient vanishes by symmetry) gets
+two extra starts, one each way along the principal axis of the conditional covariance, at
+max(lambda(eps), 1) standard deviations; all are ascended and the best kept.
 """
 from __future__ import annotations
 
@@ -65,7 +66,8 @@ class PolicyOptions:
     Attributes
     ----------
     lambda_max : lambda*, the donut width at eps = 1 [conditional standard deviations]
-    exploration_norm : norm of the conditional variance behind eps: "max_eig" | "frobenius" | "trace"
+    exploration_norm : norm of the conditional variance behind eps: "max_eig" | "frobenius" |
+        "trace"
     optimizer : "bfgs" (002) or "gradient" (plain gradient ascent, 000)
     first_step : first guess of a trajectory: "mean" (E~, 001) or "random" (a draw from the
         conditional GMM, 000)
@@ -362,5 +364,5 @@ class BalancedMeanPolicy:
         pooled_mean, pooled_var = mixture_moments(self._pool, class_means, class_vars)
         to_physical = self.fields[0].to_physical
         velocity = to_physical(self._mix @ class_means)
-        return velocity, PolicyInfo(to_physical(pooled_mean), _exploration(self.options, pooled_var),
-                                    0)
+        eps = _exploration(self.options, pooled_var)
+        return velocity, PolicyInfo(to_physical(pooled_mean), eps, 0)

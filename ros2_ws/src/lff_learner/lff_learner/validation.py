@@ -12,7 +12,8 @@ import numpy as np
 RandomState = Union[None, int, np.random.Generator]
 
 
-def check_random_state(random_state: RandomState, name: str = "random_state") -> np.random.Generator:
+def check_random_state(random_state: RandomState,
+                       name: str = "random_state") -> np.random.Generator:
     """A numpy Generator from ``None`` (fresh entropy), an int seed or an existing Generator.
 
     A Generator is returned as is (not copied), so successive calls consume its stream.
@@ -98,4 +99,5 @@ def check_count(value: object, name: str, minimum: int = 1) -> int:
 
 
 def _shape_text(shape: tuple[int | None, ...]) -> str:
-    return "(" + ", ".join("n" if s is None else str(s) for s in shape) + ("," if len(shape) == 1 else "") + ")"
+    inner = ", ".join("n" if s is None else str(s) for s in shape)
+    return f"({inner},)" if len(shape) == 1 else f"({inner})"

@@ -56,7 +56,7 @@ def test_density_is_positive_everywhere(d):
         r_a, r_b = donut_radii(d, eps)
         assert r_a < r_b
         # 2 N_a > N_b  <=>  log 2 + D log r_a + (r_b^2 - r_a^2) r^2 / 2 > D log r_b (no underflow)
-        margin = (math.log(2.0) + d * math.log(r_a / r_b) + 0.5 * (r_b ** 2 - r_a ** 2) * radii ** 2)
+        margin = math.log(2.0) + d * math.log(r_a / r_b) + 0.5 * (r_b ** 2 - r_a ** 2) * radii ** 2
         assert (margin[1:] > 0).all()
         assert margin[0] >= -1e-12          # zero only at the centre at eps = 1 (eta = 0)
         log_density = donut_logpdf(radii[:, None] * np.eye(d)[0], np.zeros(d), np.eye(d), eps)
@@ -67,8 +67,9 @@ def test_density_is_positive_everywhere(d):
 def test_density_integrates_to_one_radially(d):
     log_area = math.log(2.0) + 0.5 * d * math.log(math.pi) - gammaln(0.5 * d)  # unit sphere
     for eps in EPS:
-        total, _ = integrate.quad(lambda r: math.exp(log_area) * r ** (d - 1) * radial_pdf(r, d, eps),
-                                  0.0, np.inf, limit=200)
+        total, _ = integrate.quad(
+            lambda r: math.exp(log_area) * r ** (d - 1) * radial_pdf(r, d, eps), 0.0, np.inf,
+            limit=200)
         assert total == pytest.approx(1.0, abs=1e-7)
 
 
@@ -127,8 +128,9 @@ def test_gradient_matches_finite_differences(d, eps):
     mean = rng.normal(size=d)
     x = mean + rng.normal(size=(6, d))
     h = 1e-6
-    numeric = np.stack([(donut_pdf(x + h * e, mean, cov, eps) - donut_pdf(x - h * e, mean, cov, eps))
-                        / (2 * h) for e in np.eye(d)], axis=-1)
+    numeric = np.stack([(donut_pdf(x + h * e, mean, cov, eps)
+                         - donut_pdf(x - h * e, mean, cov, eps)) / (2 * h) for e in np.eye(d)],
+                       axis=-1)
     np.testing.assert_allclose(donut_grad(x, mean, cov, eps), numeric, rtol=1e-5,
                                atol=1e-9 * np.abs(numeric).max())
 

@@ -56,7 +56,8 @@ def test_fit_gives_a_model_of_each_method(dataset):
 def test_log_likelihood_and_bic_are_in_physical_units(dataset, dmm):
     """The density of the physical data: standardised density times the Jacobian."""
     mixture = dmm.mixtures[0]
-    physical = mixture.score_samples(dmm.scaler.transform(dataset.X)) - np.log(dmm.scaler.scale_).sum()
+    physical = (mixture.score_samples(dmm.scaler.transform(dataset.X))
+                - np.log(dmm.scaler.scale_).sum())
     assert dmm.log_likelihood == pytest.approx(physical.sum(), rel=1e-9)
     expected_bic = -2 * physical.sum() + mixture.n_parameters() * math.log(len(dataset.X))
     assert dmm.bic == pytest.approx(expected_bic, rel=1e-9)
