@@ -140,7 +140,8 @@ class PolicyInfo:
     ----------
     mean_velocity : (D,) GMR expectation E~[v | xi] [physical units/s]
     exploration : eps in [0, 1] from the conditional variance (math.md 4)
-    iterations : optimiser iterations spent (0 for the mean policies)
+    iterations : optimiser iterations spent (0 for the mean policies; for a batched Multi-way
+        search the lock-step count, that of the slowest start)
     """
 
     mean_velocity: np.ndarray

@@ -22,7 +22,7 @@ def base():
 
 def test_cost_does_not_grow_with_the_number_of_merged_trials(base):
     """Counted and timed: the EM of every update sees the same number of points for the same
-    number of iterations, and the 20th update takes no longer than the 1st (median of 7
+    number of iterations, and the 20th update takes no longer than the 1st (median of 9
     interleaved repeats each, so a busy machine slows both alike)."""
     rng = np.random.default_rng(1)
     trials = [curve(rng, 200, offset=0.1) for _ in range(20)]
@@ -38,7 +38,7 @@ def test_cost_does_not_grow_with_the_number_of_merged_trials(base):
         return time.perf_counter() - start
 
     first, last = [], []
-    for _ in range(7):
+    for _ in range(9):
         first.append(seconds(models[0], trials[0]))
         last.append(seconds(models[19], trials[19]))
     assert np.median(last) <= 1.3 * np.median(first)
