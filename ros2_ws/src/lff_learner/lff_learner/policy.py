@@ -245,9 +245,9 @@ class DonutPolicy:
     Warm start: when ``previous`` is this policy's own last answer, the search starts from the
     linear extrapolation of its last two answers (a predictor along the smooth path of maxima as
     the state moves), with BFGS's last estimate of the curvature; otherwise from ``previous``
-    itself. Either way it is a local ascent in the
-    basin of the previous answer, so the memory only saves iterations. A policy serves one
-    trajectory at a time: create one per concurrent trajectory.
+    itself. Either way it is a local ascent in the basin of the previous answer, so the memory
+    only saves iterations. A policy serves one trajectory at a time: create one per concurrent
+    trajectory.
     """
 
     def __init__(self, field: VelocityField, options: PolicyOptions | None = None,
@@ -276,8 +276,7 @@ class DonutPolicy:
             first = mean if options.first_step == "mean" else self._draw(rho, means)
         else:
             memory = self._memory
-            if memory is not None and (previous is memory[0]
-                                       or np.array_equal(previous, memory[0])):
+            if memory is not None and np.array_equal(previous, memory[0]):
                 own, warm_metric = memory[1], memory[3]
                 first = own if memory[2] is None else 2.0 * own - memory[2]
             else:
@@ -305,7 +304,8 @@ class DonutPolicy:
         best = found.best()
         answer = found.x[best]
         velocity = field.to_physical(answer)
-        self._memory = (velocity, answer, own, found.inverse_hessian[best])
+        # A copy: the caller may change the returned array before passing it back.
+        self._memory = (velocity.copy(), answer, own, found.inverse_hessian[best])
         return velocity, PolicyInfo(field.to_physical(mean), eps, found.iterations)
 
     def _draw(self, rho: np.ndarray, means: np.ndarray) -> np.ndarray:

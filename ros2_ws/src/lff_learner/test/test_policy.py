@@ -194,6 +194,16 @@ def test_warm_start_from_a_foreign_previous_still_ascends_locally():
     assert foreign[0] < -1.0 < 1.0 < first[0]
 
 
+def test_an_answer_changed_by_the_caller_is_taken_as_given():
+    policy = DonutPolicy(two_mode_field())
+    state = np.array([0.0])
+    velocity, _ = policy.velocity(state)
+    assert velocity[0] > 1.0
+    velocity[:] = -2.4                      # e.g. overridden in place before being passed back
+    again, _ = policy.velocity(state, velocity)
+    assert again[0] < -1.0
+
+
 def test_mean_policy_is_the_gmr_expectation():
     weights = np.array([0.4, 0.6])
     means = np.array([[0.0, 1.0], [2.0, -1.0]])
