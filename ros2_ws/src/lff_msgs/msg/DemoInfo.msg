@@ -10,5 +10,5 @@ bool success               # the label: true for a successful attempt, false for
 string failure_mode        # failure kind, the class label of Balanced Mean (flipup: too_little | too_much; basket: over | under; nao_basket: short | long); empty on success or when unknown
 float64 reward             # task reward in [0, 1] when known; NaN when unknown
 string demonstrator        # who demonstrated: a person's name or a scripted demonstrator's id
-string kind                # how it was recorded: kinesthetic | skeleton
+string kind                # how it was recorded: kinesthetic | skeleton | trial (a robot trial of a learning session)
 string note                # free-form text

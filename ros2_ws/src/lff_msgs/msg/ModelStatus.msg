@@ -13,3 +13,6 @@ float64 bic                # Bayesian information criterion of the fit (math.md 
 uint32 n_updates           # sample-and-merge updates applied since the initial fit
 string message             # human-readable summary: what happened last (fit, update, resume, error)
 string checkpoint          # path of the checkpoint file holding this model; empty when none
+float64 max_trial_duration # 1.5 x the longest demonstrated motion (s): when a trial should stop (001); NaN when not fitted
+bool reward_weighted       # the points are weighted by their trajectory's reward; updates need a reward
+string[] merged_bags       # the bags behind the model: demonstrations fitted, then trials merged, in order

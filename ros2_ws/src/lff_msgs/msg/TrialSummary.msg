@@ -1,0 +1,11 @@
+# What the learner streamed during one trial, published on /learner/trial_summary (reliable,
+# transient local) when the trial stops.
+
+std_msgs/Header header     # stamp: when the trial stopped
+uint32 commands            # velocity commands published (one per joint state received)
+float64 duration           # span of the states answered (s, their header stamps)
+float64 mean_exploration   # mean exploration eps over the commands, in [0, 1]
+float64 max_exploration    # largest exploration eps
+float64 mean_iterations    # mean optimiser iterations per command
+float64 peak_speed         # largest commanded speed (norm of the velocity, rad/s)
+uint32 skipped_states      # joint states without every one of `joints` (no command sent)
