@@ -1,17 +1,234 @@
-"""The learner node over DDS, started through `ros2 run`."""
-from lff_msgs.msg import ModelStatus
-from lff_msgs.srv import QueryVelocity
+"""The learner node over DDS, started through `ros2 run`: fit from bags, queries that equal the
+library's, streaming, updates, checkpoints and resume, and every bad input of the issue."""
+import math
+import signal
+from pathlib import Path
+
+import numpy as np
+import pytest
+from rclpy.qos import qos_profile_sensor_data
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import Trigger
+
+from lff_msgs.msg import ModelStatus, TrialSummary
+from lff_msgs.srv import FitModel, QueryVelocity, UpdateModel
+from lff_learner.dataset import build_dataset
+from lff_learner.demos import load_demonstrations
+from lff_learner.model import fit_model
 from lff_learner.nodes.learner import STATUS_QOS
+from lff_teach.bags import DemoInfoData, JointStates, write_demonstration
+
+JOINTS = ["arm/shoulder", "arm/elbow"]
+FIT = dict(k_min=1, k_max=3, restarts=2, seed=7)
+# first_step "mean": the first answer of a trajectory is deterministic, so the node's numbers
+# can be compared with the library's without reproducing its seed streams.
+PARAMS = dict(first_step="mean", k_min=1, k_max=3, restarts=2, seed=7)
 
 
-def test_query_before_fit_says_no_model(ros, launch):
-    launch.run("lff_learner", "learner", wait_node="learner")
+def minimum_jerk(duration, amplitude, rate=500.0, rest=0.2):
+    """A rest-move-rest profile like a kinesthetic demonstration [s], [rad]."""
+    t = np.arange(0.0, duration + 2 * rest, 1.0 / rate)
+    s = np.clip((t - rest) / duration, 0.0, 1.0)
+    return t, amplitude * (10 * s**3 - 15 * s**4 + 6 * s**5)
+
+
+def write_demo(path, duration, amplitude, failure_mode, extra_joint=True):
+    t, q = minimum_jerk(duration, amplitude)
+    positions = np.column_stack([q, 0.5 * q + 0.1 * np.sin(3 * q)])
+    names = list(JOINTS)
+    if extra_joint:  # bags hold other joints too; the learner picks its own
+        names.append("arm/wrist")
+        positions = np.column_stack([positions, np.zeros_like(q)])
+    info = DemoInfoData(task="test", robot="arm", joints=tuple(JOINTS), labelled=True,
+                        success=False, failure_mode=failure_mode, reward=0.4,
+                        demonstrator="test", kind="kinesthetic")
+    return write_demonstration(path, JointStates(names, t, positions), info)
+
+
+@pytest.fixture(scope="module")
+def demo_bags(tmp_path_factory):
+    root = tmp_path_factory.mktemp("demos")
+    return [str(write_demo(root / "slow", 1.2, 1.0, "too_little")),
+            str(write_demo(root / "fast", 0.8, 1.3, "too_much"))]
+
+
+def library_model(demo_bags, method="dmm"):
+    demos, joints = load_demonstrations(demo_bags, JOINTS)
+    return fit_model(build_dataset(demos), joints, method, k_range=range(1, 4), n_init=2,
+                     random_state=7, first_step="mean")
+
+
+def start_learner(launch, ros, model_dir, **params):
+    launch.run("lff_learner", "learner", wait_node="learner",
+               params={**PARAMS, "model_dir": str(model_dir), **params})
+    return {
+        "fit": ros.client(FitModel, "/learner/fit"),
+        "query": ros.client(QueryVelocity, "/learner/query_velocity"),
+        "start": ros.client(Trigger, "/learner/start_trial"),
+        "stop": ros.client(Trigger, "/learner/stop_trial"),
+        "update": ros.client(UpdateModel, "/learner/update"),
+    }
+
+
+def fit(ros, srv, bags, **kw):
+    return ros.call(srv["fit"], FitModel.Request(bag_paths=bags, **{**FIT, **kw}))
+
+
+def query(ros, srv, position, reset=True):
+    return ros.call(srv["query"], QueryVelocity.Request(position=list(position), reset=reset))
+
+
+def test_query_before_fit_says_no_model(ros, launch, tmp_path):
+    srv = start_learner(launch, ros, tmp_path / "models")
     status = ros.subscribe(ModelStatus, "/learner/status", STATUS_QOS, wait_for_publishers=1)
-    client = ros.client(QueryVelocity, "/learner/query_velocity")
-    reply = ros.call(client, QueryVelocity.Request(position=[0.1]))
-    assert not reply.ok
-    assert "no model" in reply.message
-    assert reply.velocity.tolist() == [] if hasattr(reply.velocity, "tolist") else not reply.velocity
+    reply = query(ros, srv, [0.1, 0.2])
+    assert not reply.ok and "no model" in reply.message
     # transient local: a late subscriber still gets the not-fitted status
-    first = status.wait_for(1)[0]
-    assert not first.fitted
+    assert not status.wait_for(1)[0].fitted
+
+
+def test_fit_and_query_match_the_library(ros, launch, tmp_path, demo_bags):
+    srv = start_learner(launch, ros, tmp_path / "models")
+    reply = fit(ros, srv, demo_bags, joints=JOINTS)
+    assert reply.ok, reply.message
+    model = library_model(demo_bags)
+    assert reply.status.fitted and reply.status.method == "dmm"
+    assert list(reply.status.joints) == JOINTS
+    assert reply.status.n_components == model.n_components
+    assert reply.status.n_points == model.n_points
+    assert math.isclose(reply.status.bic, model.bic, rel_tol=1e-9)
+    assert math.isclose(reply.status.max_trial_duration, model.max_rollout_duration)
+    assert list(reply.status.merged_bags) == demo_bags
+    assert Path(reply.status.checkpoint).is_file()
+    for state in ([0.05, 0.03], [0.5, 0.3], [1.0, 0.52]):
+        got = query(ros, srv, state)
+        assert got.ok, got.message
+        velocity, info = model.policy().velocity(np.array(state))
+        np.testing.assert_allclose(got.velocity, velocity, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(got.mean_velocity, info.mean_velocity, rtol=1e-12)
+        assert math.isclose(got.exploration, info.exploration, rel_tol=1e-12)
+
+
+def test_joints_default_to_the_bags_demo_info_and_fit_at_start_up(ros, launch, tmp_path,
+                                                                  demo_bags):
+    status = ros.subscribe(ModelStatus, "/learner/status", STATUS_QOS)
+    start_learner(launch, ros, tmp_path / "models", demo_bags=demo_bags, method="balanced")
+    msg = status.wait_for(predicate=lambda m: any(s.fitted for s in m), timeout=30)[-1]
+    assert msg.method == "balanced" and list(msg.joints) == JOINTS
+    assert msg.n_components == library_model(demo_bags, "balanced").n_components
+
+
+def test_streaming_one_command_per_state_in_joint_order(ros, launch, tmp_path, demo_bags):
+    srv = start_learner(launch, ros, tmp_path / "models")
+    assert fit(ros, srv, demo_bags).ok
+    commands = ros.subscribe(Float64MultiArray, "/velocity_controller/commands",
+                             qos_profile_sensor_data, wait_for_publishers=1)
+    summaries = ros.subscribe(TrialSummary, "/learner/trial_summary", STATUS_QOS)
+    states = ros.publisher(JointState, "/joint_states", qos_profile_sensor_data,
+                           wait_for_subscribers=1)
+    policy = library_model(demo_bags).policy()
+    assert ros.call(srv["start"], Trigger.Request()).success
+    previous, positions = None, np.linspace([0.02, 0.01], [1.0, 0.5], 25)
+    for i, (a, b) in enumerate(positions):
+        # names in another order, plus a joint the learner does not use
+        msg = JointState(name=["arm/wrist", "arm/elbow", "arm/shoulder"],
+                         position=[9.0, float(b), float(a)])
+        msg.header.stamp.nanosec = 2_000_000 * i
+        states.publish(msg)
+        got = commands.wait_for(i + 1)[i]
+        expected, _ = policy.velocity(np.array([a, b]), previous)
+        previous = expected
+        np.testing.assert_allclose(got.data, expected, rtol=1e-9, atol=1e-12)
+    # a state missing one of the joints: no command
+    states.publish(JointState(name=["arm/shoulder"], position=[0.3]))
+    stop = ros.call(srv["stop"], Trigger.Request())
+    assert stop.success, stop.message
+    final = commands.wait_for(len(positions) + 1)
+    assert list(final[-1].data) == [0.0, 0.0]  # stopping leaves the robot still
+    assert len(final) == len(positions) + 1
+    summary = summaries.wait_for(1)[-1]
+    assert summary.commands == len(positions) and summary.skipped_states == 1
+    assert math.isclose(summary.duration, 0.002 * (len(positions) - 1), rel_tol=1e-6)
+    # states outside a trial get no command
+    states.publish(JointState(name=JOINTS, position=[0.5, 0.25]))
+    assert not ros.call(srv["stop"], Trigger.Request()).success
+
+
+def test_update_changes_the_model_and_checkpoint_resumes(ros, launch, tmp_path, demo_bags):
+    model_dir = tmp_path / "models"
+    srv = start_learner(launch, ros, model_dir)
+    fitted = fit(ros, srv, demo_bags)
+    assert fitted.ok
+    before = query(ros, srv, [0.5, 0.3])
+    t, q = minimum_jerk(1.0, 1.15)
+    trial = np.column_stack([q, 0.5 * q + 0.1 * np.sin(3 * q)])
+    reply = ros.call(srv["update"], UpdateModel.Request(
+        positions=trial.ravel().tolist(), n_joints=2, dt=0.002, success=False,
+        reward=float("nan"), failure_mode="too_little"))
+    assert reply.ok, reply.message
+    assert reply.status.n_updates == 1
+    assert reply.status.log_likelihood != fitted.status.log_likelihood
+    assert len(reply.status.merged_bags) == 3
+    after = query(ros, srv, [0.5, 0.3])
+    assert after.velocity.tolist() != before.velocity.tolist()
+    # an update with another joint count is refused and changes nothing
+    bad = ros.call(srv["update"], UpdateModel.Request(positions=[0.0, 0.1, 0.2], n_joints=3,
+                                                      dt=0.002, reward=float("nan")))
+    assert not bad.ok and "n_joints must be 2" in bad.message and "arm/elbow" in bad.message
+    assert bad.status.n_updates == 1
+
+    # A crash (SIGKILL, nothing flushed) loses nothing that was acknowledged.
+    launch.processes[-1].signal_group(signal.SIGKILL)
+    launch.processes[-1].popen.wait(10)
+    ros.wait_until(lambda: "/learner" not in ros.node_names(), 20, "the learner to vanish")
+    status = ros.subscribe(ModelStatus, "/learner/status", STATUS_QOS)
+    srv = start_learner(launch, ros, model_dir)
+    resumed = status.wait_for(predicate=lambda m: any(s.fitted for s in m), timeout=30)[-1]
+    assert "resumed" in resumed.message
+    assert resumed.n_updates == 1 and resumed.checkpoint == reply.status.checkpoint
+    again = query(ros, srv, [0.5, 0.3])
+    assert again.velocity.tolist() == after.velocity.tolist()
+    assert "resumed" in launch.processes[-1].log_text()
+
+
+def corrupt_bag(tmp_path, demo_bags):
+    import shutil
+    bad = tmp_path / "corrupt"
+    shutil.copytree(demo_bags[0], bad)
+    mcap = next(bad.glob("*.mcap"))
+    data = mcap.read_bytes()
+    mcap.write_bytes(data[: len(data) // 2])
+    return bad
+
+
+def test_bad_input_gets_clear_errors_and_keeps_the_model(ros, launch, tmp_path, demo_bags):
+    srv = start_learner(launch, ros, tmp_path / "models")
+    assert fit(ros, srv, demo_bags).ok
+    good = query(ros, srv, [0.5, 0.3])
+
+    nan = query(ros, srv, [float("nan"), 0.3])
+    assert not nan.ok and "finite" in nan.message
+    inf = query(ros, srv, [0.5, float("inf")])
+    assert not inf.ok and "finite" in inf.message
+    short = query(ros, srv, [0.5])
+    assert not short.ok and "2 values" in short.message and "arm/shoulder, arm/elbow" in short.message
+
+    empty_dir = tmp_path / "empty"
+    empty_dir.mkdir()
+    cases = {
+        str(tmp_path / "missing"): "does not exist",
+        str(empty_dir): "metadata.yaml",
+        str(corrupt_bag(tmp_path, demo_bags)): "corrupt",
+    }
+    for path, reason in cases.items():
+        reply = fit(ros, srv, [demo_bags[0], path])
+        assert not reply.ok
+        assert path in reply.message and reason in reply.message, reply.message
+        assert reply.status.fitted  # the last good model stays
+    no_joint = fit(ros, srv, demo_bags, joints=["arm/shoulder", "arm/knee"])
+    assert not no_joint.ok and "arm/knee" in no_joint.message and demo_bags[0] in no_joint.message
+    assert not fit(ros, srv, []).ok
+
+    assert query(ros, srv, [0.5, 0.3]).velocity.tolist() == good.velocity.tolist()
+    assert launch.processes[-1].running()

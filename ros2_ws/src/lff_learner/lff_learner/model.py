@@ -60,6 +60,9 @@ class LearnedModel:
     bic_tables : per mixture, {K: BIC} of the model selection (physical units, like ``bic``)
     last_update : what the last update merged (success, failure_mode, class, reward, weight,
         n_points), None before the first
+    sources : where the data came from, in order: the demonstrations fitted, then each merged
+        trial (bag paths, or names); kept in checkpoints so a session can check what a model
+        already holds
     """
 
     joints: tuple[str, ...]
@@ -76,6 +79,7 @@ class LearnedModel:
     n_updates: int
     bic_tables: tuple[dict[int, float], ...]
     last_update: dict[str, Any] | None = None
+    sources: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         check_choice(self.method, "method", METHODS)
@@ -146,7 +150,7 @@ class LearnedModel:
 
     def update(self, trajectory_positions: object, dt_or_stamps: object, *, success: bool = False,
                failure_mode: str = "", reward: float = math.nan, weight: float = 1.0,
-               random_state: RandomState = None) -> "LearnedModel":
+               random_state: RandomState = None, source: str = "") -> "LearnedModel":
         """A new model with one trial merged in (this one is unchanged); ``n_updates`` + 1.
 
         Parameters
@@ -162,6 +166,8 @@ class LearnedModel:
             reward-weighted model
         weight : multiplier of the trial's point weights (human grades), >= 0
         random_state : None, int or Generator for the draws from the model
+        source : where the trial came from (its bag path), appended to ``sources``; default
+            "trial <n>"
 
         Raises
         ------
@@ -188,7 +194,8 @@ class LearnedModel:
                   "class": self.classes[target], "reward": reward, "weight": float(weight),
                   "n_points": len(points)}
         return replace(self, mixtures=tuple(mixtures), n_updates=self.n_updates + 1,
-                       last_update=record)
+                       last_update=record,
+                       sources=self.sources + (source or f"trial {self.n_updates + 1}",))
 
     def _class_of(self, failure_mode: str, standardised: np.ndarray) -> int:
         if failure_mode in self.classes:
@@ -215,7 +222,7 @@ class LearnedModel:
             "rest_speed": self.rest_speed, "reward_weighted": self.reward_weighted,
             "n_updates": self.n_updates,
             "bic_tables": [{str(k): v for k, v in t.items()} for t in self.bic_tables],
-            "last_update": self.last_update,
+            "last_update": self.last_update, "sources": list(self.sources),
             "mixtures": [{**{p: getattr(m, p) for p in _MIXTURE_PARAMS},
                           **{s: _plain(getattr(m, s)) for s in _MIXTURE_STATS}}
                          for m in self.mixtures],
@@ -257,7 +264,8 @@ class LearnedModel:
                 n_updates=int(metadata["n_updates"]),
                 bic_tables=tuple({int(k): float(v) for k, v in t.items()}
                                  for t in metadata["bic_tables"]),
-                last_update=metadata["last_update"])
+                last_update=metadata["last_update"],
+                sources=tuple(str(s) for s in metadata.get("sources", ())))
         except (OSError, ValueError, KeyError, TypeError, AttributeError, zipfile.BadZipFile,
                 json.JSONDecodeError) as exc:
             raise ValueError(f"{path} is not a readable lff_learner model file: {exc}") from None
@@ -341,7 +349,7 @@ def fit_model(dataset: Dataset, joints: Sequence[str], method: str = "dmm", *,
                         classes=classes, options=options, dt=dataset.dt,
                         max_duration=dataset.max_duration, smoothing=dataset.smoothing,
                         rest_speed=dataset.rest_speed, reward_weighted=bool(reward_weighted),
-                        n_updates=0, bic_tables=tuple(tables))
+                        n_updates=0, bic_tables=tuple(tables), sources=dataset.names)
 
 
 def _balanced_classes(dataset: Dataset) -> tuple[str, str]:

@@ -26,5 +26,6 @@ TOPIC_TYPES = {
     TRIAL_OUTCOME_TOPIC: TRIAL_OUTCOME_TYPE,
 }
 
-#: DemoInfo.kind values (issue: "kind kinesthetic | skeleton").
-DEMO_KINDS = ("kinesthetic", "skeleton")
+#: DemoInfo.kind values: a person's kinesthetic or skeleton demonstration, or a robot trial of a
+#: learning session (trial bags carry a DemoInfo too, so a model can be rebuilt from bags alone).
+DEMO_KINDS = ("kinesthetic", "skeleton", "trial")

@@ -28,7 +28,7 @@ class DemoInfoData:
     failure_mode : failure kind (the class label of Balanced Mean); "" on success or unknown
     reward : task reward in [0, 1]; NaN when unknown
     demonstrator : a person's name or a scripted demonstrator's id
-    kind : ``"kinesthetic"`` or ``"skeleton"``
+    kind : ``"kinesthetic"``, ``"skeleton"`` or ``"trial"``
     note : free-form text
     stamp : when the label was written [s] (the message's header stamp)
     """

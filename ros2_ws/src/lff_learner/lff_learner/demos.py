@@ -1,0 +1,70 @@
+"""Demonstration and trial bags as the learner's :class:`~lff_learner.dataset.Demonstration`.
+
+The glue between the bag store (lff_teach.bags) and the learning library: the label, failure mode
+and reward come from the bag's /lff/demo_info message, the positions of the requested joints
+from its /joint_states. ROS-free.
+"""
+from __future__ import annotations
+
+from os import PathLike
+from pathlib import Path
+from typing import Sequence
+
+from lff_teach.bags import BagError, read_demonstration
+
+from .dataset import Demonstration
+
+
+def load_demonstration(path: str | PathLike[str], joints: Sequence[str] | None = None
+                       ) -> tuple[Demonstration, tuple[str, ...]]:
+    """Read one bag.
+
+    Parameters
+    ----------
+    path : a rosbag2 directory with /joint_states and /lff/demo_info
+    joints : the joints to take, in this order; None: the bag's DemoInfo.joints
+
+    Returns
+    -------
+    demonstration : positions (T, len(joints)) [rad], stamps [s], label, failure mode, reward
+    joints : the joints taken
+
+    Raises
+    ------
+    BagError
+        the bag is missing, empty or corrupt, has no /lff/demo_info, or lacks a joint; the
+        message names the file and the reason
+    """
+    bag = read_demonstration(path)
+    if bag.info is None:
+        raise BagError(Path(path), "no /lff/demo_info message: the bag carries no label")
+    if joints is None or len(joints) == 0:
+        joints = bag.info.joints
+        if not joints:
+            raise BagError(bag.path, "DemoInfo names no joints and none were requested")
+    stamps, positions = bag.select(joints)
+    demo = Demonstration(positions=positions, stamps=stamps, success=bag.info.success,
+                         failure_mode=bag.info.failure_mode, reward=bag.info.reward,
+                         name=str(bag.path))
+    return demo, tuple(joints)
+
+
+def load_demonstrations(paths: Sequence[str | PathLike[str]],
+                        joints: Sequence[str] | None = None
+                        ) -> tuple[list[Demonstration], tuple[str, ...]]:
+    """Read several bags with the same joints (the first bag's DemoInfo.joints when None).
+
+    Raises
+    ------
+    BagError
+        as :func:`load_demonstration`, for the first bag that fails
+    ValueError
+        ``paths`` is empty
+    """
+    if not paths:
+        raise ValueError("no bags given: name at least one demonstration bag")
+    demos = []
+    for path in paths:
+        demo, joints = load_demonstration(path, joints)
+        demos.append(demo)
+    return demos, tuple(joints)
