@@ -1,0 +1,194 @@
+"""The sim bridge node: the MuJoCo Simulation on ROS topics and services.
+
+``ros2 run lff_sim_bridge sim --ros-args -p robot:=wam -p task:=flipup`` (node ``sim_bridge``;
+parameters in :data:`~lff_sim_bridge.nodes.sim_config.PARAMETERS` and config/sim.yaml).
+
+- publishes ``/joint_states`` (sensor_msgs/JointState, every reported joint, position, velocity
+  and effort, stamped with sim time) at every control period, ``/clock`` with it when
+  ``publish_clock``, and ``/lff/trial_outcome`` (lff_msgs/TrialOutcome, label_source "auto",
+  :data:`OUTCOME_QOS`) once per trial when the task's verdict is in;
+- subscribes ``command_topic`` (std_msgs/Float64MultiArray [rad/s] in controlled_joints order)
+  and ``~/guide`` (sensor_msgs/JointState: name + effort [N m] on teach joints);
+- serves ``~/reset`` (lff_msgs/ResetSim) and ``~/pause`` (std_srvs/SetBool).
+
+The stepping policy (lockstep, free run, realtime) is :class:`~.bridge.SimBridge`'s; this file
+only translates. In lockstep the command callback steps and publishes directly, with the
+JointState preallocated and filled in place: it is the control loop's latency-critical path.
+"""
+from __future__ import annotations
+
+import array
+
+import numpy as np
+import rclpy
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import SetBool
+
+from lff_msgs.msg import TrialOutcome
+from lff_msgs.srv import ResetSim
+
+from ..sim import JointStateSample
+from .bridge import SimBridge, TrialEnd
+from .sim_config import PARAMETERS, SimConfig
+
+NODE_NAME = "sim_bridge"
+JOINT_STATES_TOPIC = "/joint_states"
+CLOCK_TOPIC = "/clock"
+OUTCOME_TOPIC = "/lff/trial_outcome"
+STATE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+"""/joint_states and /clock: reliable (sensor-data subscribers are compatible)."""
+OUTCOME_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+"""/lff/trial_outcome: the last outcome is latched for late subscribers."""
+NS_PER_S = 1_000_000_000
+
+
+class SimBridgeNode(Node):
+    """The ``sim_bridge`` node.
+
+    Raises
+    ------
+    ValueError
+        A parameter out of its domain (the message names it and the expected values).
+    """
+
+    def __init__(self) -> None:
+        super().__init__(NODE_NAME)
+        for name, spec in PARAMETERS.items():
+            # Dynamic typing: the node checks the values itself, so that -p rate:=500 (an
+            # int) is a rate, and an error names the parameter and what it expects.
+            self.declare_parameter(name, spec.default, ParameterDescriptor(
+                description=spec.description, dynamic_typing=True, read_only=True))
+        config = SimConfig.from_parameters(
+            {name: self.get_parameter(name).value for name in PARAMETERS})
+        self._config = config
+        self._bridge = SimBridge(config, self._publish_state, self._publish_outcome,
+                                 self.get_logger())
+
+        names = self._bridge.joint_names
+        self._state = JointState(name=list(names))
+        self._arrays = []
+        for field in ("position", "velocity", "effort"):
+            setattr(self._state, field, array.array("d", bytes(8 * len(names))))
+            self._arrays.append(np.frombuffer(getattr(self._state, field), dtype=float))
+        self._clock = Clock()
+        self._state_pub = self.create_publisher(JointState, JOINT_STATES_TOPIC, STATE_QOS)
+        self._clock_pub = (self.create_publisher(Clock, CLOCK_TOPIC, STATE_QOS)
+                           if config.publish_clock else None)
+        self._outcome_pub = self.create_publisher(TrialOutcome, OUTCOME_TOPIC, OUTCOME_QOS)
+        # Best effort accepts every publisher, the learner's sensor-data commands included.
+        self.create_subscription(Float64MultiArray, config.command_topic,
+                                 lambda msg: self._bridge.command(msg.data),
+                                 qos_profile_sensor_data)
+        self.create_subscription(JointState, "~/guide",
+                                 lambda msg: self._bridge.guide(msg.name, msg.effort),
+                                 qos_profile_sensor_data)
+        self.create_service(ResetSim, "~/reset", self._on_reset)
+        self.create_service(SetBool, "~/pause", self._on_pause)
+
+    def start(self) -> None:
+        """Publish the first trial's start state and start stepping.
+
+        Raises
+        ------
+        ValueError
+            An ``initial_position`` parameter the robot refuses.
+        """
+        self._bridge.start()
+        c = self._config
+        self.get_logger().info(
+            f"{c.robot} with task {self._bridge.task_name or '(none)'} in {c.mode} mode at "
+            f"{c.rate:g} Hz; commands on {c.command_topic} for "
+            f"{', '.join(self._bridge.controlled_joints) or 'no joint'}"
+            + (f"; teach joints {', '.join(c.teach_joints)}" if c.teach_joints else ""))
+
+    def close(self) -> None:
+        """Stop stepping (the wall-clock thread and the viewer)."""
+        self._bridge.stop()
+
+    def _publish_state(self, stamp_ns: int, state: JointStateSample) -> None:
+        sec, nanosec = divmod(stamp_ns, NS_PER_S)
+        stamp = self._state.header.stamp
+        stamp.sec, stamp.nanosec = sec, nanosec
+        position, velocity, effort = self._arrays
+        position[:] = state.position
+        velocity[:] = state.velocity
+        effort[:] = state.effort
+        self._state_pub.publish(self._state)
+        if self._clock_pub is not None:
+            self._clock.clock.sec, self._clock.clock.nanosec = sec, nanosec
+            self._clock_pub.publish(self._clock)
+
+    def _publish_outcome(self, end: TrialEnd) -> None:
+        msg = TrialOutcome()
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(end.stamp_ns, NS_PER_S)
+        msg.trial_id = end.trial_id
+        msg.task = end.task
+        msg.robot = end.robot
+        msg.success = bool(end.outcome.success)
+        msg.label_source = "auto"
+        msg.reward = float(end.outcome.reward)
+        msg.grade = TrialOutcome.GRADE_NO_CHANGE
+        msg.duration.sec, msg.duration.nanosec = divmod(round(end.outcome.time * NS_PER_S),
+                                                        NS_PER_S)
+        msg.failure_mode = end.outcome.failure_mode
+        msg.note = end.outcome.note
+        msg.bag_path = ""
+        self._outcome_pub.publish(msg)
+        verdict = "success" if end.outcome.success else f"failure ({end.outcome.failure_mode})"
+        self.get_logger().info(f"trial {end.trial_id} of {end.task}: {verdict} after "
+                               f"{end.outcome.time:.3f} s")
+
+    def _on_reset(self, request: ResetSim.Request,
+                  response: ResetSim.Response) -> ResetSim.Response:
+        before = self._bridge.controlled_joints
+        try:
+            position = self._bridge.reset(request.task, request.seed or None,
+                                          request.initial_position, request.trial_id)
+        except ValueError as err:
+            response.ok = False
+            response.message = f"not reset: {err}"
+            return response
+        joints = self._bridge.controlled_joints
+        response.ok = True
+        response.position = position.tolist()
+        response.message = (
+            f"reset {self._bridge.task_name or 'the robot (no task)'} for trial "
+            f"{request.trial_id}, seed {request.seed or 'continued'}"
+            + (f"; controlled joints now {', '.join(joints)}" if joints != before else ""))
+        return response
+
+    def _on_pause(self, request: SetBool.Request, response: SetBool.Response) -> SetBool.Response:
+        response.message = self._bridge.set_paused(request.data)
+        response.success = True
+        return response
+
+
+def main(args: list[str] | None = None) -> int:
+    """Run the node until SIGINT; 1 when the parameters do not allow it to start."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        try:
+            node = SimBridgeNode()
+            node.start()
+        except ValueError as err:
+            rclpy.logging.get_logger(NODE_NAME).error(f"cannot start: {err}")
+            return 1
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.close()
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
