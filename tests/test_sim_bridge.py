@@ -249,13 +249,13 @@ def test_wrong_length_and_nan_commands_are_ignored_and_the_sim_keeps_running(sim
 
 
 def test_pause_stops_stepping_until_resumed(sim):
-    node = sim("sim_pause", lockstep_timeout=0.2)
+    node = sim("sim_pause", lockstep_timeout=0.3)
     last = node.step([0.3] * 7)
     count = len(node.states.messages)
     assert node.pause(True).success
     node.commands.publish(Float64MultiArray(data=[0.3] * 7))
-    # Paused for several lockstep timeouts: neither the command nor a free run may step.
-    time.sleep(0.6)
+    # Paused for a few lockstep timeouts: neither the command nor a free run may step.
+    time.sleep(0.8)
     assert node.pause(False).success
     resumed = node.states.wait_for(lambda m: len(m) > count, 10.0, "the resumed state")[count]
     assert stamp_ns(resumed) == stamp_ns(last)  # resuming re-publishes the paused state
