@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import logging
 import math
-import signal
 import threading
 import time
 from pathlib import Path
@@ -45,6 +44,10 @@ SIM_YAML = Path(__file__).parents[1] / "ros2_ws/src/lff_sim_bridge/config/sim.ya
 
 def stamp_ns(msg) -> int:
     return msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+
+
+def stamp_ns_clock(msg: Clock) -> int:
+    return msg.clock.sec * 1_000_000_000 + msg.clock.nanosec
 
 
 class Arrivals:
@@ -180,10 +183,6 @@ def test_lockstep_publishes_every_joint_one_period_per_command_and_exits_cleanly
     # a sensor-data (best effort) subscriber is served too
     sensor.wait_for(lambda m: any(stamp_ns(s) == stamps[-1] for s in m), 10.0, "sensor data")
     assert node.proc.stop() == 0  # SIGINT: a clean exit
-
-
-def stamp_ns_clock(msg: Clock) -> int:
-    return msg.clock.sec * 1_000_000_000 + msg.clock.nanosec
 
 
 def test_two_lockstep_runs_with_one_seed_give_identical_states(sim):
