@@ -403,6 +403,8 @@ class OtherTimerTask(TimerTask):
 @pytest.fixture
 def bridge(monkeypatch):
     """``bridge(**params)``: a started SimBridge with the test tasks; records what it publishes."""
+    # Import the task modules first: registered into the copy, they would vanish with it.
+    task_module.task_names()
     monkeypatch.setattr(task_module, "_REGISTRY", dict(task_module._REGISTRY))
     register_task(TimerTask)
     register_task(OtherTimerTask)
