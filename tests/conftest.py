@@ -16,7 +16,7 @@ from typing import Any, Callable, Mapping
 
 import pytest
 import rclpy
-from rclpy.executors import MultiThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 
@@ -58,7 +58,9 @@ class RosHarness:
     def __init__(self) -> None:
         rclpy.init()
         self.node = Node("lff_test_harness")
-        self.executor = MultiThreadedExecutor(num_threads=4)
+        # Single-threaded: rclpy's multi-threaded executor delays callbacks by up to seconds
+        # when several subscriptions have messages at once, which stalls a lockstep loop.
+        self.executor = SingleThreadedExecutor()
         self.executor.add_node(self.node)
         self._thread = threading.Thread(target=self.executor.spin, daemon=True)
         self._thread.start()

@@ -12,6 +12,8 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>lff_msgs</exec_depend>
   <exec_depend>lff_teach</exec_depend>
+  <!-- the demo starts the sim and asks its task registry for the task's robot -->
+  <exec_depend>lff_sim_bridge</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>

@@ -52,6 +52,11 @@ from lff_learner.policy import PolicyOptions
 
 STATUS_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: Sensor-data QoS keeping only the newest state: a controller that falls behind acts on the
+#: latest state instead of working through a backlog (which would also answer one lockstep
+#: state several times).
+STATE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT,
+                       durability=DurabilityPolicy.VOLATILE)
 
 #: Declared parameters: name -> (default, description). config/learner.yaml holds the same.
 PARAMETERS: dict[str, tuple[Any, str]] = {
@@ -106,6 +111,7 @@ class LearnerNode(Node):
         self._trial_active = False
         self._trial_policy = None
         self._previous: np.ndarray | None = None
+        self._last_stamp: tuple[int, int] | None = None
         self._index_cache: dict[tuple[str, ...], np.ndarray | None] = {}
         self._stats = _TrialStats()
         self._last_skip_log = -math.inf
@@ -119,7 +125,7 @@ class LearnerNode(Node):
             Float64MultiArray, self._param("command_topic"), qos_profile_sensor_data)
         self._command = Float64MultiArray()
         self.create_subscription(JointState, self._param("state_topic"), self._on_state,
-                                 qos_profile_sensor_data)
+                                 STATE_QOS)
         self.create_service(FitModel, "~/fit", self._on_fit)
         self.create_service(QueryVelocity, "~/query_velocity", self._on_query)
         self.create_service(Trigger, "~/start_trial", self._on_start_trial)
@@ -335,6 +341,7 @@ class LearnerNode(Node):
             self._trial_policy = self._model.policy(self._rng_seed("trial")) \
                 if self._param("stream") else None
             self._previous = None
+            self._last_stamp = None
             self._stats = _TrialStats()
             self._trial_active = True
             response.success = True
@@ -395,6 +402,10 @@ class LearnerNode(Node):
                     f"(expected joints {', '.join(self._model.joints)}): no command sent "
                     f"({self._stats.skipped} skipped so far)")
             return
+        stamp = (msg.header.stamp.sec, msg.header.stamp.nanosec)
+        if stamp == self._last_stamp and stamp != (0, 0):
+            return  # a state published again (a lockstep sim waiting): answered already
+        self._last_stamp = stamp
         state = np.frombuffer(msg.position, dtype=float)[index]
         velocity, info = policy.velocity(state, self._previous)
         self._previous = velocity
