@@ -22,6 +22,7 @@ setup(
     entry_points={
         "console_scripts": [
             f"teach = {PACKAGE}.nodes.teach:main",
+            f"teach_ctl = {PACKAGE}.nodes.teach_ctl:main",
             f"demonstrator = {PACKAGE}.nodes.demonstrator:main",
             f"skeleton_demonstrator = {PACKAGE}.nodes.skeleton_demonstrator:main",
             f"bag_player = {PACKAGE}.nodes.bag_player:main",

@@ -1,0 +1,226 @@
+"""The teach node: records demonstrations into bags (``ros2 run lff_teach teach``).
+
+Node ``teach``; parameters in config/teach.yaml. Services ``~/start`` (lff_msgs/StartDemo),
+``~/stop`` (StopDemo) and ``~/label`` (LabelDemo); ``teach_ctl`` calls them from the shell and
+``interactive:=true`` reads commands from stdin (:mod:`lff_teach.nodes.teach_prompt`).
+
+- kinesthetic: subscribes ``state_topic`` (sensor_msgs/JointState, raw CDR, best effort so any
+  publisher matches, depth 1000: 2 s at 500 Hz) and records every message byte for byte.
+- skeleton: subscribes ``skeleton_topic`` (lff_msgs/Skeleton), publishes each usable frame
+  mapped to NAO right-arm joints on ``view_topic`` (JointState), and records raw frames, mapped
+  angles and, at stop, the refined RShoulderPitch throw.
+
+What goes into a bag, how takes are named and when one is kept:
+:mod:`lff_teach.nodes.teach_session`.
+"""
+from __future__ import annotations
+
+import sys
+import threading
+
+import rclpy
+from rclpy.exceptions import ParameterException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.logging import get_logger
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.time import Time
+from sensor_msgs.msg import JointState
+
+from lff_msgs.msg import Skeleton
+from lff_msgs.srv import LabelDemo, StartDemo, StopDemo
+from lff_teach.bags import JOINT_STATES_TOPIC, SKELETON_TOPIC, seconds_to_ns
+from lff_teach.nodes.parameters import declare, declare_number, declare_string_array
+from lff_teach.nodes.teach_prompt import HELP, PROMPT, parse_command
+from lff_teach.nodes.teach_session import NAO_ARM_JOINTS, Reply, TeachConfig, TeachSession
+from lff_teach.refinement import NAO_RIGHT_ARM_LIMITS, THROW_JOINT, ThrowRefinement
+
+#: Incoming streams: best effort matches reliable and best-effort publishers alike; the depth
+#: absorbs a stalled executor (a bag being closed or relabelled) without losing samples.
+STATE_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT)
+SKELETON_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT)
+VIEW_QOS = QoSProfile(depth=10)
+
+
+class TeachNode(Node):
+    """Parameters, subscriptions and services around a :class:`TeachSession`.
+
+    Raises
+    ------
+    ValueError, rclpy.exceptions.ParameterException
+        an invalid parameter (the message names it)
+    """
+
+    def __init__(self) -> None:
+        super().__init__("teach")
+        limits = NAO_RIGHT_ARM_LIMITS[THROW_JOINT]
+        defaults = ThrowRefinement()
+        mode = declare(self, "mode", "kinesthetic", "kinesthetic | skeleton")
+        refinement = ThrowRefinement(
+            start_angle=declare_number(self, "start_angle", defaults.start_angle,
+                                       "elbow roll [rad] where the kept extension starts"),
+            end_angle=declare_number(self, "end_angle", defaults.end_angle,
+                                     "elbow roll [rad] where it ends"),
+            target=(declare_number(self, "target_min", limits[0],
+                                   f"{THROW_JOINT} [rad] of the most bent elbow"),
+                    declare_number(self, "target_max", limits[1],
+                                   f"{THROW_JOINT} [rad] of the most extended elbow")),
+            rate=declare_number(self, "resample_rate", defaults.rate,
+                                "rate [Hz] of the refined throw"),
+            max_gap=declare_number(self, "max_gap", defaults.max_gap,
+                                   "longest gap [s] between valid frames in the extension"),
+            min_samples=declare(self, "min_samples", defaults.min_samples,
+                                "fewest valid frames in the extension"),
+            min_confidence=declare_number(self, "min_confidence", defaults.min_confidence,
+                                          "lowest tracking confidence of an arm joint used"))
+        state_topic = declare(self, "state_topic", JOINT_STATES_TOPIC,
+                              "sensor_msgs/JointState to record (kinesthetic)")
+        self.config = TeachConfig(
+            mode=mode,
+            output_dir=declare(self, "output_dir", "demos", "directory of the bags"),
+            joints=declare_string_array(self, "joints", "joints demonstrated, in the "
+                                        "learner's order; empty: every joint (kinesthetic)"),
+            task=declare(self, "task", "", "task name when StartDemo gives none"),
+            robot=declare(self, "robot", "", "robot model; empty: wam (kinesthetic), nao"),
+            demonstrator=declare(self, "demonstrator", "",
+                                 "who demonstrates when StartDemo gives none"),
+            refinement=refinement, state_topic=state_topic)
+        skeleton_topic = declare(self, "skeleton_topic", SKELETON_TOPIC,
+                                 "lff_msgs/Skeleton frames (skeleton mode)")
+        view_topic = declare(self, "view_topic", "~/nao_joint_states",
+                             "the mapped NAO joints, for viewing (skeleton mode)")
+        self.interactive = declare(self, "interactive", False, "read commands from stdin")
+
+        self.session = TeachSession(self.config, log_error=self.get_logger().error)
+        self.create_service(StartDemo, "~/start", self._on_start)
+        self.create_service(StopDemo, "~/stop", self._on_stop)
+        self.create_service(LabelDemo, "~/label", self._on_label)
+        if self.config.mode == "kinesthetic":
+            self.create_subscription(JointState, state_topic, self._on_state, STATE_QOS,
+                                     raw=True)
+            source = state_topic
+        else:
+            self._view = self.create_publisher(JointState, view_topic, VIEW_QOS)
+            self.create_subscription(Skeleton, skeleton_topic, self._on_skeleton, SKELETON_QOS,
+                                     raw=True)
+            source = skeleton_topic
+        self.get_logger().info(f"teach ready: {self.config.mode} from {source} into "
+                               f"{self.config.output_dir}/; call ~/start")
+
+    def now_ns(self) -> int:
+        """The node's time [ns] (sim time under use_sim_time)."""
+        return self.get_clock().now().nanoseconds
+
+    def start(self, request: StartDemo.Request) -> Reply:
+        return self._logged(self.session.start(
+            task=request.task, demonstrator=request.demonstrator, label=request.label,
+            failure_mode=request.failure_mode, note=request.note))
+
+    def stop(self) -> Reply:
+        return self._logged(self.session.stop(self.now_ns()))
+
+    def label(self, request: LabelDemo.Request) -> Reply:
+        return self._logged(self.session.label(
+            bag_path=request.bag_path, success=request.success,
+            failure_mode=request.failure_mode, reward=request.reward, note=request.note,
+            now=self.now_ns() / 1e9))
+
+    def _logged(self, reply: Reply) -> Reply:
+        # rclpy fixes a call site's severity at its first call: one call site per severity.
+        if reply.ok:
+            self.get_logger().info(reply.message)
+        else:
+            self.get_logger().warning(reply.message)
+        return reply
+
+    def _on_start(self, request: StartDemo.Request,
+                  response: StartDemo.Response) -> StartDemo.Response:
+        reply = self.start(request)
+        response.ok, response.message, response.bag_path = reply.ok, reply.message, reply.bag_path
+        return response
+
+    def _on_stop(self, _request: StopDemo.Request,
+                 response: StopDemo.Response) -> StopDemo.Response:
+        reply = self.stop()
+        response.ok, response.message, response.bag_path = reply.ok, reply.message, reply.bag_path
+        response.duration, response.samples = reply.duration, reply.samples
+        return response
+
+    def _on_label(self, request: LabelDemo.Request,
+                  response: LabelDemo.Response) -> LabelDemo.Response:
+        reply = self.label(request)
+        response.ok, response.message = reply.ok, reply.message
+        return response
+
+    def _on_state(self, data: bytes) -> None:
+        self.session.on_joint_state(data, self.now_ns())
+
+    def _on_skeleton(self, data: bytes) -> None:
+        mapped = self.session.on_skeleton(data, self.now_ns())
+        if mapped is not None:
+            view = JointState(name=list(NAO_ARM_JOINTS), position=mapped.positions.tolist())
+            view.header.stamp = Time(nanoseconds=seconds_to_ns(mapped.stamp)).to_msg()
+            self._view.publish(view)
+
+
+def run_prompt(node: TeachNode) -> None:
+    """Read commands from stdin until ``q`` or the end of input, printing each outcome."""
+    print(HELP, flush=True)
+    while rclpy.ok():
+        print(PROMPT, end="", flush=True)
+        line = sys.stdin.readline()
+        if not line:
+            print("\nend of input: the prompt stops, the node keeps running", flush=True)
+            return
+        try:
+            command = parse_command(line)
+        except ValueError as exc:
+            print(exc, flush=True)
+            continue
+        if command.action == "start":
+            reply = node.start(StartDemo.Request(label=command.label,
+                                                 failure_mode=command.failure_mode))
+        elif command.action == "stop":
+            reply = node.stop()
+        elif command.action == "label":
+            reply = node.label(LabelDemo.Request(success=command.label == "success",
+                                                 failure_mode=command.failure_mode,
+                                                 reward=float("nan")))
+        elif command.action == "help":
+            print(HELP, flush=True)
+            continue
+        elif command.action == "quit":
+            rclpy.try_shutdown()
+            return
+        else:
+            continue
+        print(("" if reply.ok else "FAILED: ") + reply.message, flush=True)
+
+
+def main(args: list[str] | None = None) -> int:
+    rclpy.init(args=args)
+    try:
+        node = TeachNode()
+    except (ValueError, ParameterException) as exc:
+        get_logger("teach").error(f"invalid parameter: {exc}")
+        rclpy.try_shutdown()
+        return 1
+    # Single-threaded: rclpy's multi-threaded executor spent more than a core on a 300 Hz
+    # stream and fell behind it (measured); this one takes it at a few percent.
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    if node.interactive:
+        threading.Thread(target=run_prompt, args=(node,), daemon=True).start()
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node.session.recording:
+            # Ctrl-C ends a take like a stop: the demonstration is closed and kept.
+            reply = node.session.stop(node.now_ns())
+            print(f"teach: stopped on exit: {reply.message}", file=sys.stderr, flush=True)
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
