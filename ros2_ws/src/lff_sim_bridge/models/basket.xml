@@ -70,7 +70,8 @@ a 40 mm, 25 g rubber ball: it bounces a little off the wall, is damped in the ba
       <geom name="ball" type="sphere" size="0.02" mass="0.025" rgba="0.9 0.15 0.15 1"/>
     </body>
 
-    <geom name="wall" type="box" pos="1.0 0 1.0" size="0.05 1.0 1.0" rgba="0.86 0.86 0.82 1"/>
+    <!-- Half transparent, so that renderings from the front show the scene behind it. -->
+    <geom name="wall" type="box" pos="1.0 -0.14 0.75" size="0.05 0.35 0.75" rgba="0.86 0.86 0.82 0.25"/>
     <geom name="basket_bottom" class="basket" pos="0.9 -0.14 0.924" size="0.05 0.07 0.004"/>
     <geom name="basket_front" class="basket" pos="0.854 -0.14 0.962" size="0.004 0.07 0.038"/>
     <geom name="basket_left" class="basket" pos="0.9 -0.066 0.962" size="0.05 0.004 0.038"/>

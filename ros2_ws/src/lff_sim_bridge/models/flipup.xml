@@ -23,7 +23,7 @@ block instead of dragging it towards the robot.
   <include file="wam.xml"/>
 
   <worldbody>
-    <geom name="bench" type="box" pos="1.178 0 0.148" size="0.3 0.4 0.148"
+    <geom name="bench" type="box" pos="1.078 0 0.148" size="0.2 0.15 0.148"
           rgba="0.6 0.45 0.3 1"/>
     <body name="block" pos="0.912 0 0.3335">
       <freejoint name="block"/>

@@ -128,7 +128,7 @@ def study(name: str, points: int) -> tuple[str, list[str]]:
     lines = [
         f"## {name}",
         "",
-        f"{type(task).__doc__.splitlines()[0]}",
+        sys.modules[type(task).__module__].__doc__.splitlines()[0],
         "",
         f"- robot `{task.robot}`, controlled joint `{task.joint}` (velocity limit {limit:g} "
         f"rad/s), start {task.start_position:g} rad, end {task.end_position:g} rad, timeout "
@@ -142,8 +142,8 @@ def study(name: str, points: int) -> tuple[str, list[str]]:
         f"- width {(high - low) / measured_centre:.1%} of its centre; **{fraction:.0%}** of the "
         f"attempts between the reference failures ({REFERENCE[0]:g} and {REFERENCE[1]:g} x "
         f"{centre:.3f} rad/s) succeed",
-        f"- successes outside the window: "
-        f"{', '.join(f'{p:.3f}' for p in outside) or 'none'} rad/s",
+        "- successes outside the window: "
+        + (", ".join(f"{p:.3f}" for p in outside) + " rad/s" if outside else "none"),
         f"- centre and +-{ROBUSTNESS:.0%}: {', '.join('success' if r else 'FAIL' for r in robust)}",
         "- reference attempts (`reference_attempt(kind)`): " + "; ".join(
             f"{kind} {t.peak:.3f} rad/s ({t.attempt.duration:.3f} s) -> {label(t.outcome)}, "
@@ -182,7 +182,10 @@ controlled joint from the task's start to its fixed end position, at peak veloci
 The measured window is the longest run of successes. Its width is given relative to its centre
 and as the fraction of the attempts between the two reference failures ({ref0:g} and {ref1:g}
 times the centre, the `too slow` and `too fast` attempts of `reference_attempt`) that succeed.
-The table lists every fourth attempt of the sweep and the attempts at the window's edges.
+Near a window's edges neighbouring attempts can fall either way (FlipUp: how the block lands
+on its end); the edges found move by a few hundredths of a rad/s with the sweep's spacing, the
+window's core does not. The table lists every fourth attempt of the sweep and the attempts at
+the window's edges.
 """
 
 

@@ -7,6 +7,7 @@ been nearly still.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -47,16 +48,17 @@ class BallTracker:
         self.body = body.id
         self.dof = int(model.jnt_dofadr[body.jntadr[0]])
         self.geom = int(body.geomadr[0])
-        ignored = {self.geom}
+        # counts[g]: whether touching geom g is the ball's first contact
+        self._counts = np.ones(model.ngeom, dtype=bool)
+        self._counts[self.geom] = False
         for name in launcher:
             if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name) >= 0:
                 launcher_body = model.body(name)
-                ignored.update(range(launcher_body.geomadr[0],
-                                     launcher_body.geomadr[0] + launcher_body.geomnum[0]))
+                first = int(launcher_body.geomadr[0])
+                self._counts[first:first + int(launcher_body.geomnum[0])] = False
             else:
-                ignored.add(model.geom(name).id)
-        self._ignored = frozenset(ignored)
-        self._names = tuple(model.geom(g).name for g in range(model.ngeom))
+                self._counts[model.geom(name).id] = False
+        self._model = model
         self.first_touch: Touch | None = None
         self.moved = False
         self._still_since: float | None = None
@@ -72,17 +74,15 @@ class BallTracker:
         """Take in the state after one control period."""
         time = float(data.time)
         position = data.xpos[self.body]
-        speed = float(np.linalg.norm(data.qvel[self.dof:self.dof + 3]))
+        speed = math.hypot(*data.qvel[self.dof:self.dof + 3])
         self.moved = self.moved or speed > MOVING_SPEED
-        if self.first_touch is None:
-            for contact in data.contact[:data.ncon]:
-                pair = (contact.geom1, contact.geom2)
-                if self.geom in pair:
-                    other = pair[1] if pair[0] == self.geom else pair[0]
-                    if other not in self._ignored:
-                        self.first_touch = Touch(geom=self._names[other],
-                                                 position=position.copy())
-                        break
+        if self.first_touch is None and data.ncon:
+            pairs = data.contact.geom                       # (ncon, 2) geom ids
+            others = pairs[(pairs == self.geom).any(axis=1)].sum(axis=1) - self.geom
+            touched = others[self._counts[others]]
+            if touched.size:
+                self.first_touch = Touch(geom=self._model.geom(int(touched[0])).name,
+                                         position=position.copy())
         if self._previous_z is not None:
             for height in self._heights:
                 if height not in self._descents and self._previous_z > height >= position[2]:

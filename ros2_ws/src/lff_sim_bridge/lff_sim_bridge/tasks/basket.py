@@ -68,6 +68,7 @@ class Basket(ScriptedTask):
         self._push = PalmPush(model, data, self.joint, self.end_position)
         self._ball = BallTracker(model, "ball", LAUNCHER)
         self._inside = Box.inside(model, BASKET_WALLS, "basket_bottom")
+        self._lip = self.lip(model)
 
     @staticmethod
     def lip(model: mujoco.MjModel) -> float:
@@ -88,7 +89,7 @@ class Basket(ScriptedTask):
         if not (resting or gone):
             return None
         height = touch.position[2] if touch is not None else position[2]
-        offset = float(height - self.lip(model))
+        offset = float(height - self._lip)
         where = (f"touched the {touch.geom} {abs(offset):.3f} m "
                  f"{'above' if offset >= 0 else 'below'} the lip" if touch is not None else
                  f"came to rest {abs(offset):.3f} m below the lip without reaching anything")

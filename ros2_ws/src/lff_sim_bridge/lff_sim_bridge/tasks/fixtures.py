@@ -62,8 +62,9 @@ class Box:
 
     def contains(self, point: np.ndarray) -> bool:
         """Whether ``point`` [m], shape (3,), lies inside."""
-        return bool(np.all(point >= self.lower) and np.all(point <= self.upper))
+        return self.above(point) and self.lower[2] <= point[2] <= self.upper[2]
 
     def above(self, point: np.ndarray) -> bool:
         """Whether ``point`` [m], shape (3,), lies over the box's footprint (any height)."""
-        return bool(np.all(point[:2] >= self.lower[:2]) and np.all(point[:2] <= self.upper[:2]))
+        lower, upper = self.lower, self.upper
+        return bool(lower[0] <= point[0] <= upper[0] and lower[1] <= point[1] <= upper[1])
