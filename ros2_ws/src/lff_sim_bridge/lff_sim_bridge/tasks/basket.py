@@ -61,7 +61,7 @@ class Basket(ScriptedTask):
     end_position = 1.0
     timeout = 4.0
     failure_modes = ("under", "over")
-    success_window = (1.21, 1.37)
+    success_window = (1.19, 1.36)
 
     def reset(self, model: mujoco.MjModel, data: mujoco.MjData,
               rng: np.random.Generator) -> None:
@@ -105,11 +105,11 @@ class PalmPush:
     speed jump from one attempt to the next. The push is therefore the scene's joint equality
     ``push``, lever angle = quartic in the driving joint, fitted here to the geometry: the
     palm's rim, a circle of radius R in the lever's plane, stays tangent to the pad's top face
-    with the gap it starts with. The equality (inactive in the scene file) is switched on once
-    the hand has closed that gap, i.e. when the fitted angle reaches the lever's, and off for
-    the rest of the trial when its force on the lever would turn into a pull (the lever would
-    run ahead of the hand: the hand-off) or when the palm's contact point reaches the pad's end.
-    The real palm-pad contact stays in the scene for whatever follows.
+    (but for :attr:`STANDOFF`). The equality (inactive in the scene file) is switched on once
+    the hand has closed the gap it starts with, i.e. when the fitted angle reaches the lever's,
+    and off for the rest of the trial when its force on the lever would turn into a pull (the
+    lever would run ahead of the hand: the hand-off) or when the palm's contact point reaches
+    the pad's end. The real palm-pad contact stays in the scene for whatever follows.
 
     Parameters
     ----------
@@ -120,6 +120,9 @@ class PalmPush:
 
     SPAN = 0.25
     """Range of the driving joint over which the pad's end is sought and the fit made [rad]."""
+    STANDOFF = 0.0005
+    """Gap the push keeps between the palm and the pad [m], so that the real contact does not
+    share (and chatter in) the push."""
 
     def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, joint: str,
                  end: float) -> None:
@@ -140,9 +143,10 @@ class PalmPush:
             centre[k] = scratch.geom_xpos[palm.id][[0, 2]] - pivot
         radius = float(palm.size[0])
         # The pad's top face at lever angle t has the normal n = (sin t, cos t) in (x, z); the
-        # rim keeps its starting gap to it where centre . n = centre_z at the start.
+        # rim touches it, but for STANDOFF, where centre . n = half thickness + R + STANDOFF.
+        reach_z = float(pad.size[2]) + radius + self.STANDOFF
         length = np.hypot(centre[:, 0], centre[:, 1])
-        angle = np.arctan2(centre[:, 0], centre[:, 1]) - np.arccos(centre[0, 1] / length)
+        angle = np.arctan2(centre[:, 0], centre[:, 1]) - np.arccos(reach_z / length)
         normal = np.stack([np.sin(angle), np.cos(angle)], axis=1)
         along = np.stack([np.cos(angle), -np.sin(angle)], axis=1)
         reach = np.einsum("ij,ij->i", centre - radius * normal, along)
