@@ -74,7 +74,6 @@ class FlipUp(ScriptedTask):
               rng: np.random.Generator) -> None:
         block = model.body("block")
         self._body = block.id
-        self._qpos = int(model.jnt_qposadr[block.jntadr[0]])
         self._dof = int(model.jnt_dofadr[block.jntadr[0]])
         self._bench_top = box_top(model, "bench")
         self._closest = math.pi / 2   # min |phi| so far

@@ -70,7 +70,7 @@ class NaoBasket(ScriptedTask):
     def reset(self, model: mujoco.MjModel, data: mujoco.MjData,
               rng: np.random.Generator) -> None:
         self._grip = model.equality(GRIP).id
-        self._joint = int(model.joint(self.joint).qposadr[0])
+        self._pitch = int(model.joint(self.joint).qposadr[0])
         self._inside = Box.inside(model, BASKET_WALLS, "basket_bottom")
         self._rim = float(self._inside.upper[2])
         self._ball = BallTracker(model, "ball", heights=(self._rim,))
@@ -88,7 +88,7 @@ class NaoBasket(ScriptedTask):
         data.qpos[qpos + 3:qpos + 7] = data.xquat[hand]
 
     def update(self, model: mujoco.MjModel, data: mujoco.MjData) -> Outcome | None:
-        if data.eq_active[self._grip] and data.qpos[self._joint] >= self.release_angle:
+        if data.eq_active[self._grip] and data.qpos[self._pitch] >= self.release_angle:
             data.eq_active[self._grip] = 0
         ball = self._ball
         ball.update(data)
