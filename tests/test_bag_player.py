@@ -104,11 +104,11 @@ def stamp_seconds(msg):
     return msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
 
 
-def check_timing(states, rate, first=0):
-    """The samples from ``first`` on arrived, every one, in order, on the bag's schedule scaled
-    by ``rate``."""
-    arrivals = np.array([t for t, _ in states.received], dtype=np.int64)
-    stamps = np.array([stamp_seconds(m) for _, m in states.received])
+def check_timing(received, rate, first=0):
+    """``received`` (reception time [ns], message) are the samples from ``first`` on, every one,
+    in order, on the bag's schedule scaled by ``rate``."""
+    arrivals = np.array([t for t, _ in received], dtype=np.int64)
+    stamps = np.array([stamp_seconds(m) for _, m in received])
     np.testing.assert_allclose(stamps, T0 + np.arange(first, SAMPLES) / RATE_HZ, atol=1e-6)
     span = (arrivals[-1] - arrivals[0]) * 1e-9
     scaled = (stamps[-1] - stamps[0]) / rate
@@ -128,7 +128,7 @@ def test_plays_on_the_bags_timing(ros, launch, listen, bag, rate):
     proc = play(launch, bag, rate=rate, publish_clock=rate == 2.0)
     assert exit_status(ros, proc) == 0, proc.log_text()
     assert len(states.received) == SAMPLES
-    check_timing(states, rate)
+    check_timing(states.received, rate)
     (label,) = labels.messages
     assert (label.task, label.failure_mode, label.demonstrator) == \
         ("flipup", "too_much", "player-test")
@@ -208,14 +208,16 @@ def test_ros2_bag_play_end_to_end(ros, launch, listen, bag):
     states = listen(JointState, JOINT_STATES_TOPIC)
     labels = listen(DemoInfo, DEMO_INFO_TOPIC, LATCHED)
     clock = listen(Clock, "/clock")
-    proc = launch.group.start("ros2_bag_play", ["ros2", "bag", "play", str(bag), "-r", "2",
-                                                "--clock"])
+    proc = launch.group.start("ros2_bag_play", ["ros2", "bag", "play", str(bag), "--clock"])
     assert exit_status(ros, proc) == 0, proc.log_text()
-    # the default start_delay usually gets every message to a running subscriber; it cannot
-    # promise to, so what counts is that what arrived is the bag's tail, on time
+    # The default start_delay usually gets every message to a subscriber that is already
+    # running; it cannot promise to (see start_delay). What must hold: what arrived is the
+    # bag's tail, every message of it, on time, apart from the first few, which a subscriber
+    # that matched late gets at once from the publisher's history (depth 10).
     first = SAMPLES - len(states.received)
     assert first < SAMPLES / 2
-    check_timing(states, 2.0, first)
+    skip = 10 if first else 0
+    check_timing(states.received[skip:], 1.0, first + skip)
     labels.wait_for(1)
     assert clock.received
 

@@ -99,6 +99,14 @@ def states(ros):
         publisher.close()
 
 
+def answered(ros, name):
+    """Wait for a reply of the new node ``name``: a new participant can be seen (and its
+    subscriptions matched by our publishers) before it has matched our endpoints; once it
+    answers a service call, discovery has gone both ways."""
+    client = ros.client(StopDemo, f"/{name}/stop")
+    assert "not recording" in ros.call(client, StopDemo.Request()).message
+
+
 class Teach:
     """A teach node started for one test, with clients for its services."""
 
@@ -113,6 +121,7 @@ class Teach:
                                params={"output_dir": str(self.output_dir), **params},
                                remaps={"__node": self.name}, wait_node=self.name)
         self._clients = {}
+        answered(ros, self.name)
 
     def call(self, srv_type, service, **fields):
         if service not in self._clients:
@@ -428,6 +437,7 @@ def test_interactive_prompt(ros, states, tmp_path):
         "interactive": True, "task": "flipup", "state_topic": topic,
         "output_dir": str(tmp_path / "demos")}, remaps={"__node": name}))
     try:
+        answered(ros, name)
         publisher = states(topic)
         node.send("h", "q")
         assert "unknown command" in node.send("z", "unknown command")

@@ -10,6 +10,6 @@
     publish_clock: false          # publish /clock (rosgraph_msgs/Clock) from the bag time
     wait_for_subscribers: 2.0     # [s] before playing, wait up to this long for every topic
                                   # to have a subscriber; 0: start at once
-    start_delay: 0.5              # [s] more after that: a subscriber may match the player's
+    start_delay: 1.0              # [s] more after that: a subscriber may match the player's
                                   # publishers later than they match it (discovery is not
                                   # symmetric) and would lose what is sent meanwhile

@@ -21,9 +21,10 @@ Node ``bag_player``; parameters in config/bag_player.yaml:
 - ``wait_for_subscribers`` (2.0 s): before playing, wait until every played topic (and /clock)
   has a subscriber, or this long; a new publisher is not matched at once, and without the wait
   a subscriber that is already running would miss the first messages. 0: no wait.
-- ``start_delay`` (0.5 s): then this much more. Discovery is not symmetric: a publisher can see
+- ``start_delay`` (1.0 s): then this much more. Discovery is not symmetric: a publisher can see
   its subscriber before the subscriber has matched the publisher, and what is sent in between
-  is lost to it (measured: 350 ms between the two on the loaded 2-core machine).
+  is lost to it (measured on this 2-core machine: 350 ms, and more than 0.5 s once; the gap
+  depends on when Fast DDS's discovery heartbeats go out, so no delay can promise a match).
 
 Each topic is published with its recorded type and the QoS its recorded publishers offered
 (/lff/demo_info transient local, for example), the serialised bytes as they are in the bag. When
@@ -118,7 +119,7 @@ class BagPlayer(Node):
             self, "wait_for_subscribers", 2.0,
             "wait at most this long [s] for every topic to have a subscriber")
         self.start_delay = declare_number(
-            self, "start_delay", 0.5, "then wait this long [s] before the first message")
+            self, "start_delay", 1.0, "then wait this long [s] before the first message")
         self.published = 0
         if not self.bag:
             raise ValueError("parameter bag is required: -p bag:=PATH (a rosbag2 directory)")

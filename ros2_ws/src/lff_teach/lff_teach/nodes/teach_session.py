@@ -275,13 +275,15 @@ class TeachSession:
             if failure_mode and label != "failure":
                 return Reply(False, f"failure_mode {failure_mode!r} needs label 'failure', got "
                                     f"{label or 'no label'!r}")
-            path = new_bag_path(self.config.output_dir, task,
-                                time.time() if wall_time is None else wall_time)
             try:
+                path = new_bag_path(self.config.output_dir, task,
+                                    time.time() if wall_time is None else wall_time)
                 recorder = BagRecorder(path)
                 self._add_topics(recorder)
             except BagError as exc:
                 return Reply(False, f"cannot record: {exc}")
+            except OSError as exc:  # e.g. a directory on the way that cannot be searched
+                return Reply(False, f"cannot record into {self.config.output_dir}: {exc}")
             self._take = _Take(recorder=recorder, task=task, demonstrator=demonstrator,
                                label=label, failure_mode=failure_mode, note=note,
                                joints=(THROW_JOINT,) if self.config.mode == "skeleton" else ())
@@ -366,7 +368,8 @@ class TeachSession:
                 return Reply(False, "not recording: call start first")
             empty = (f"no {self.config.state_topic} message arrived while recording"
                      if self.config.mode == "kinesthetic" else
-                     "no skeleton frame arrived while recording")
+                     "no usable skeleton frame arrived while recording" + (
+                         f" ({dropped_summary(0, take.dropped)})" if take.dropped else ""))
             problem = take.problem or (empty if take.first_ns is None else "")
             if problem:
                 take.recorder.abort()
@@ -375,7 +378,7 @@ class TeachSession:
                 if self.config.mode == "kinesthetic":
                     return self._finish_kinesthetic(take, now_ns)
                 return self._finish_skeleton(take, now_ns)
-            except BagError as exc:
+            except ValueError as exc:  # BagError, or a DemoInfo the recorded data cannot give
                 take.recorder.abort()
                 return Reply(False, f"could not finish the bag, nothing kept: {exc}")
 
@@ -413,7 +416,7 @@ class TeachSession:
             info = replace(info, labelled=True, success=success, failure_mode=failure_mode,
                            reward=reward, note=note or info.note, stamp=now)
             rewrite_demo_info(path, info)
-        except ValueError as exc:  # BagError or an invalid label (DemoInfoData's checks)
+        except (ValueError, OSError) as exc:  # BagError, an invalid label, an unreadable path
             return Reply(False, f"not labelled: {exc}", str(path))
         return Reply(True, f"labelled {path}: {_describe_label(info)}", str(path))
 
@@ -432,6 +435,9 @@ class TeachSession:
         except Exception as exc:  # a damaged payload can fail the CDR decoder in any way
             return self._fail(take, f"the first {self.config.state_topic} message cannot be "
                                     f"decoded ({type(exc).__name__}: {exc})")
+        if len(set(names)) != len(names):
+            return self._fail(take, f"the first {self.config.state_topic} message repeats a "
+                                    f"joint name: {', '.join(names)}")
         missing = [joint for joint in self.config.joints if joint not in names]
         if missing or not names:
             return self._fail(take, f"joints missing from {self.config.state_topic}: "
