@@ -275,6 +275,19 @@ def test_bad_requests_keep_the_node_up_and_leave_no_bag(ros, launch, states, tmp
     assert unwritable.proc.running() and teach.proc.running()
 
 
+def test_invalid_parameters_end_the_node_with_status_1(ros, launch, tmp_path):
+    cases = {"mode": ({"mode": "mocap"}, "mode must be one of 'kinesthetic', 'skeleton'"),
+             "angles": ({"start_angle": 0.4}, "end_angle < start_angle"),
+             "type": ({"interactive": "yes"}, "interactive")}
+    procs = {case: launch.run("lff_teach", "teach", name=unique(case), params=params)
+             for case, (params, _) in cases.items()}
+    for case, (_, expected) in cases.items():
+        ros.wait_until(lambda: not procs[case].running(), 30.0, f"teach ({case}) to exit")
+        assert procs[case].poll() == 1
+        assert "invalid parameter" in procs[case].log_text()
+        assert expected in procs[case].log_text()
+
+
 def test_a_killed_recording_leaves_no_complete_looking_bag(ros, launch, states, tmp_path):
     teach = Teach(ros, launch, tmp_path, task="flipup")
     publisher = states(teach.topic)

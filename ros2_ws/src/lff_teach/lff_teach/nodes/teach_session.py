@@ -238,11 +238,6 @@ class TeachSession:
         """True between a successful start and the next stop."""
         return self._take is not None
 
-    @property
-    def last_bag(self) -> Path | None:
-        """The last bag kept by :meth:`stop`, None before the first."""
-        return self._last
-
     def start(self, *, task: str = "", demonstrator: str = "", label: str = "",
               failure_mode: str = "", note: str = "", wall_time: float | None = None) -> Reply:
         """Open a new bag and start recording (StartDemo).
@@ -309,8 +304,9 @@ class TeachSession:
         Returns
         -------
         MappedFrame or None
-            the frame as NAO joints (also while not recording, for viewing); None for a dropped
-            frame
+            the frame as NAO joints (also while not recording, for viewing); None for a frame
+            that cannot be mapped (malformed, or an arm joint missing, non-finite, of low
+            confidence or collapsed)
         """
         if self.config.mode != "skeleton":
             return None
