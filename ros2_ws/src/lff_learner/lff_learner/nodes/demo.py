@@ -1,0 +1,168 @@
+"""``ros2 run lff_learner demo`` (what ``make demo`` runs): a whole learning session in simulation.
+
+Starts the sim bridge, the learner and the trial manager as separate processes, sends the trial
+manager a ``~/run_session`` goal, prints one line per trial, and ends with the result, where the
+session's bags are and a PNG of the demonstrations and trials in state-velocity space. Every
+process it started is stopped when it ends, also on Ctrl-C (which cancels the session first).
+
+    ros2 run lff_learner demo                                  # WAM FlipUp, DMM, auto labels
+    ros2 run lff_learner demo --task basket --method balanced --seed 3
+    ros2 run lff_learner demo --labels human                   # you label each trial here
+    ros2 run lff_learner demo --realtime                       # the sim at wall-clock rate
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+import threading
+import time
+from datetime import datetime
+from pathlib import Path
+
+import rclpy
+from rclpy.action import ActionClient
+from rclpy.executors import SingleThreadedExecutor
+
+from lff_msgs.action import RunSession
+from lff_sim_bridge.task import get_task, task_names
+from lff_learner.model import METHODS
+from lff_learner.nodes.label import Labeller, prompt_label
+from lff_learner.processes import ProcessGroup, ros2_run
+from lff_learner.session import LABEL_MODES, SessionDirectory
+
+
+def parse_args(argv: list[str]) -> argparse.Namespace:
+    ap = argparse.ArgumentParser(prog="make demo ARGS=... | ros2 run lff_learner demo",
+                                 description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--task", default="flipup", choices=task_names(),
+                    help="task scene (default: flipup)")
+    ap.add_argument("--method", default="dmm", choices=METHODS,
+                    help="dmm (Donut Mixture Model), mean (GMR baseline) or balanced")
+    ap.add_argument("--labels", default="auto", choices=LABEL_MODES,
+                    help="auto: the sim's task monitor labels trials; human: you do, here")
+    ap.add_argument("--reward", action="store_true",
+                    help="reward-weighted fit and updates (000 Sect. 4.3)")
+    ap.add_argument("--realtime", action="store_true",
+                    help="step the sim at wall-clock rate instead of lockstep")
+    ap.add_argument("--seed", type=int, default=1, help="session seed (default 1)")
+    ap.add_argument("--max-trials", type=int, default=20, help="trial budget (default 20)")
+    ap.add_argument("--demo-bags", nargs="*", default=[],
+                    help="demonstration bags (default: bags/<task>/*)")
+    ap.add_argument("--session-dir", help="where trial bags go (default: "
+                    "sessions/<task>_<method>_seed<seed>_<time>); an existing one is resumed")
+    return ap.parse_args(argv)
+
+
+def main(args: list[str] | None = None) -> None:
+    opts = parse_args((sys.argv if args is None else args)[1:])
+    session_dir = Path(opts.session_dir or
+                       f"sessions/{opts.task}_{opts.method}_seed{opts.seed}_"
+                       f"{datetime.now():%Y%m%d-%H%M%S}").resolve()
+    session = SessionDirectory(session_dir)
+    session_dir.mkdir(parents=True, exist_ok=True)
+    robot = get_task(opts.task).robot
+    print(f"lff demo: {opts.task} on the {robot.upper()} with {opts.method}, "
+          f"{opts.labels} labels{', reward-weighted' if opts.reward else ''}, seed {opts.seed},"
+          f" {'realtime' if opts.realtime else 'lockstep'} sim "
+          f"(ROS_DOMAIN_ID={os.environ.get('ROS_DOMAIN_ID', '0')})", flush=True)
+    print(f"session directory: {session_dir} (node logs in logs/)", flush=True)
+    rclpy.init()
+    node = rclpy.create_node("demo")
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    threading.Thread(target=executor.spin, daemon=True).start()
+    client = ActionClient(node, RunSession, "/trial_manager/run_session")
+    labeller = Labeller(node) if opts.labels == "human" else None
+    status = 1
+    with ProcessGroup(log_dir=session_dir / "logs") as group:
+        try:
+            group.start("sim", ros2_run("lff_sim_bridge", "sim", {
+                "robot": robot, "task": opts.task,
+                "mode": "realtime" if opts.realtime else "lockstep", "seed": opts.seed}))
+            group.start("learner", ros2_run("lff_learner", "learner", {
+                "method": opts.method, "seed": opts.seed,
+                "model_dir": str(session.model_dir)}))
+            group.start("trial_manager", ros2_run("lff_learner", "trial_manager",
+                                                  {"max_trials": opts.max_trials}))
+            status = run_session(opts, client, labeller, group, session)
+        except KeyboardInterrupt:
+            print("\ninterrupted: stopping the session and every node", flush=True)
+            status = 130
+        finally:
+            executor.shutdown()
+            node.destroy_node()
+            rclpy.try_shutdown()
+    sys.exit(status)
+
+
+def run_session(opts: argparse.Namespace, client: ActionClient, labeller: Labeller | None,
+                group: ProcessGroup, session: SessionDirectory) -> int:
+    deadline = time.monotonic() + 120
+    while not client.wait_for_server(timeout_sec=0.5):
+        dead = list(group.dead())
+        if dead or time.monotonic() > deadline:
+            for proc in dead or group.processes:
+                print(f"--- {proc.name} (exit {proc.poll()}):\n{proc.log_text(4000)}")
+            print("the nodes did not come up; see their logs above", file=sys.stderr)
+            return 2
+    goal = RunSession.Goal(task=opts.task, demo_bags=[str(Path(b).resolve())
+                                                      for b in opts.demo_bags],
+                           method=opts.method, max_trials=opts.max_trials,
+                           label_mode=opts.labels, reward_mode=opts.reward, seed=opts.seed,
+                           session_dir=str(session.path))
+    t0 = time.monotonic()
+    lines: list[str] = []
+
+    def on_feedback(msg) -> None:
+        fb = msg.feedback
+        verdict = "SUCCESS" if fb.success else f"failure ({fb.failure_mode or '?'})"
+        reward = "   -  " if math.isnan(fb.reward) else f"{fb.reward:.3f}"
+        line = (f"trial {fb.trial_id:2d}  {verdict:<22} reward {reward}  exploration "
+                f"{fb.exploration:.2f}  {fb.duration:5.2f} s sim  "
+                f"{time.monotonic() - t0:6.1f} s elapsed")
+        lines.append(line)
+        print(line, flush=True)
+
+    sent = client.send_goal_async(goal, feedback_callback=on_feedback)
+    handle = _wait(sent, 30)
+    if handle is None or not handle.accepted:
+        print("the trial manager refused the session", file=sys.stderr)
+        return 2
+    print(f"{'trial':>7} {'outcome':<24}{'reward':<13}{'exploration':<17}time", flush=True)
+    result_future = handle.get_result_async()
+    try:
+        while not result_future.done():
+            if labeller is not None and labeller.arrived.wait(0.1):
+                labeller.arrived.clear()
+                pending = labeller.pending
+                if pending is not None:
+                    reply = labeller.send(prompt_label(pending))
+                    print(f"  {reply.message}", flush=True)
+            else:
+                time.sleep(0.1)
+            dead = [p.name for p in group.dead()]
+            if dead:
+                print(f"node(s) exited unexpectedly: {', '.join(dead)}; their logs are in "
+                      f"{session.path / 'logs'}", file=sys.stderr)
+                return 2
+    except KeyboardInterrupt:
+        handle.cancel_goal_async()
+        _wait(result_future, 30)
+        raise
+    result = result_future.result().result
+    print(result.message, flush=True)
+    if session.plot_path.exists():
+        print(f"state-velocity plot: {session.plot_path}", flush=True)
+    return 0 if result.message and not result.message.startswith("session failed") else 2
+
+
+def _wait(future, timeout: float):
+    deadline = time.monotonic() + timeout
+    while not future.done():
+        if time.monotonic() > deadline:
+            return None
+        time.sleep(0.02)
+    return future.result()

@@ -1,0 +1,268 @@
+"""Learning sessions (000 Algorithm 1): the rules the trial manager node and in-process experiments
+share, and the session directory that makes a session resumable. ROS-free.
+
+A session directory holds::
+
+    session.json          what the session is (task, method, demo bags, seed, label and reward
+                          modes): a restart on the same directory must ask for the same session
+    model/                the learner's checkpoints (its model_dir)
+    trial_0001/ ...       one rosbag2 bag per completed trial, with /joint_states, the velocity
+                          commands, /lff/demo_info (kind "trial": label, failure mode, reward) and
+                          /lff/trial_outcome (how it ended, who labelled it, the grade)
+    trial_0004.partial/   a trial in progress (BagRecorder's temporary name); a restart discards
+                          it and runs that trial again
+    session.png           the demonstrations and trials in state-velocity space
+
+Trials are numbered from 1 without gaps; a trial's bag is complete (renamed from .partial) only
+once it holds its outcome and label, so the directory alone says which trials are done.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+import shutil
+import tempfile
+from dataclasses import asdict, dataclass, field
+from os import PathLike
+from pathlib import Path
+
+from lff_teach.bags import (DEMO_INFO_TOPIC, PARTIAL_SUFFIX, TRIAL_OUTCOME_TOPIC, BagError,
+                            demo_info_data, read_bag, trial_outcome_data)
+
+#: How a human grade scales the merged trial's point weights (000 Sect. 8 tutelage). A trial
+#: graded better than the previous one pulls the model towards it twice as hard (the seeds'
+#: best higher-dimensional searcher, 000 Sect. 7 model 6, stays near the latest improving
+#: attempt); one graded worse still teaches what not to do, but pulls half as hard; "no change"
+#: is the plain sample-and-merge update.
+GRADE_WEIGHTS = {-1: 0.5, 0: 1.0, 1: 2.0}
+
+LABEL_MODES = ("auto", "human")
+_TRIAL_DIR = re.compile(r"^trial_(\d{4,})$")
+
+
+def grade_weight(grade: int) -> float:
+    """The update weight of a trial with this grade (-1 worse, 0 no change, +1 better)."""
+    if grade not in GRADE_WEIGHTS:
+        raise ValueError(f"grade must be -1 (worse), 0 (no change) or +1 (better), got {grade!r}")
+    return GRADE_WEIGHTS[grade]
+
+
+def update_reward(reward: float) -> float:
+    """The reward a reward-weighted update uses for a trial: its reward, or 0 when it has none
+    (a trial the task could not judge, e.g. a timeout, earned nothing)."""
+    return 0.0 if math.isnan(reward) else float(reward)
+
+
+@dataclass(frozen=True)
+class TrialEndRule:
+    """When the learner's stream of a trial stops (001 Sect. III, math.md 5).
+
+    Attributes
+    ----------
+    max_duration : 1.5 x the longest demonstrated motion [s]
+    min_speed : the commanded speed counts as "near zero" below this [rad/s]; only once the
+        commands have been faster than twice this (a trial starting from rest is not over)
+    settle_time : ... and only when it stays below for this long [s]: a motion that slows for
+        an instant (the hand meeting an object) is not over either
+    """
+
+    max_duration: float
+    min_speed: float = 0.05
+    settle_time: float = 0.2
+
+    def __post_init__(self) -> None:
+        if not (self.max_duration > 0 and math.isfinite(self.max_duration)):
+            raise ValueError(f"max_duration must be > 0 s, got {self.max_duration!r}")
+        if not self.min_speed > 0:
+            raise ValueError(f"min_speed must be > 0 rad/s, got {self.min_speed!r}")
+        if not self.settle_time >= 0:
+            raise ValueError(f"settle_time must be >= 0 s, got {self.settle_time!r}")
+
+
+class TrialEndDetector:
+    """Feeds on (time, commanded speed) and says when and why the stream should stop."""
+
+    def __init__(self, rule: TrialEndRule) -> None:
+        self.rule = rule
+        self._start: float | None = None
+        self._moved = False
+        self._slow_since: float | None = None
+
+    def update(self, t: float, speed: float) -> str | None:
+        """None while the trial goes on, else the reason to stop.
+
+        Parameters
+        ----------
+        t : time of the command [s] (sim time)
+        speed : norm of the commanded velocity [rad/s]
+        """
+        if self._start is None:
+            self._start = t
+        if speed > 2.0 * self.rule.min_speed:
+            self._moved = True
+        if not (self._moved and speed < self.rule.min_speed):
+            self._slow_since = None
+        elif self._slow_since is None:
+            self._slow_since = t
+        elif t - self._slow_since >= self.rule.settle_time:
+            return (f"the commanded speed stayed below {self.rule.min_speed:g} rad/s for "
+                    f"{self.rule.settle_time:g} s")
+        if t - self._start >= self.rule.max_duration:
+            return (f"{self.rule.max_duration:.2f} s passed (1.5 x the longest "
+                    "demonstration)")
+        return None
+
+
+@dataclass(frozen=True)
+class SessionSettings:
+    """What a session is; a restart on its directory must ask for the same."""
+
+    task: str
+    method: str
+    demo_bags: tuple[str, ...]
+    seed: int
+    label_mode: str = "auto"
+    reward_mode: bool = False
+
+    def __post_init__(self) -> None:
+        if self.label_mode not in LABEL_MODES:
+            raise ValueError(f"label_mode must be one of {', '.join(LABEL_MODES)}, got "
+                             f"{self.label_mode!r}")
+        object.__setattr__(self, "demo_bags", tuple(str(b) for b in self.demo_bags))
+
+
+@dataclass(frozen=True)
+class TrialRecord:
+    """A completed trial, as its bag records it."""
+
+    trial_id: int
+    bag_path: str
+    success: bool
+    failure_mode: str
+    reward: float
+    grade: int
+    label_source: str
+    duration: float
+    note: str
+
+    @property
+    def weight(self) -> float:
+        return grade_weight(self.grade)
+
+
+@dataclass
+class SessionDirectory:
+    """The files of one session (see the module notes)."""
+
+    path: Path
+    settings_file: Path = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.path = Path(self.path).expanduser()
+        self.settings_file = self.path / "session.json"
+
+    @property
+    def model_dir(self) -> Path:
+        return self.path / "model"
+
+    @property
+    def plot_path(self) -> Path:
+        return self.path / "session.png"
+
+    def trial_bag(self, trial_id: int) -> Path:
+        return self.path / f"trial_{trial_id:04d}"
+
+    def open(self, settings: SessionSettings) -> bool:
+        """Create the directory for ``settings``, or check that it already holds them.
+
+        Returns
+        -------
+        True when an existing session was found (a resume)
+
+        Raises
+        ------
+        ValueError
+            the directory holds another session (the message says what differs)
+        OSError
+            the directory cannot be created or written
+        """
+        if self.settings_file.is_file():
+            stored = self.settings()
+            if stored != settings:
+                differ = [k for k, v in asdict(settings).items() if asdict(stored)[k] != v]
+                raise ValueError(
+                    f"{self.path} holds another session (different {', '.join(differ)}: "
+                    f"{', '.join(f'{k}={asdict(stored)[k]!r}' for k in differ)}); choose another "
+                    "session_dir or the same settings")
+            return True
+        self.path.mkdir(parents=True, exist_ok=True)
+        _write_atomically(self.settings_file, json.dumps(asdict(settings), indent=2) + "\n")
+        return False
+
+    def settings(self) -> SessionSettings:
+        try:
+            data = json.loads(self.settings_file.read_text())
+            return SessionSettings(**{**data, "demo_bags": tuple(data["demo_bags"])})
+        except (OSError, ValueError, TypeError, KeyError) as exc:
+            raise ValueError(f"{self.settings_file}: not a readable session file: {exc}") \
+                from None
+
+    def discard_partials(self) -> list[Path]:
+        """Remove trials that were in progress when something stopped; returns what went."""
+        gone = []
+        for partial in sorted(self.path.glob(f"trial_*{PARTIAL_SUFFIX}")):
+            shutil.rmtree(partial, ignore_errors=True)
+            gone.append(partial)
+        return gone
+
+    def completed(self) -> list[TrialRecord]:
+        """The completed trials, in order.
+
+        Raises
+        ------
+        ValueError
+            a trial bag cannot be read or the numbering has a gap
+        """
+        bags = sorted((int(m.group(1)), p) for p in self.path.iterdir()
+                      if p.is_dir() and (m := _TRIAL_DIR.match(p.name))) \
+            if self.path.is_dir() else []
+        records = []
+        for expected, (number, bag) in enumerate(bags, start=1):
+            if number != expected:
+                raise ValueError(f"{self.path}: trial {expected} is missing before {bag.name}")
+            records.append(read_trial(bag))
+        return records
+
+
+def read_trial(bag: str | PathLike[str]) -> TrialRecord:
+    """A trial bag's label and outcome.
+
+    Raises
+    ------
+    BagError
+        unreadable bag, or no /lff/demo_info or /lff/trial_outcome message
+    """
+    contents = read_bag(bag, topics=[DEMO_INFO_TOPIC, TRIAL_OUTCOME_TOPIC])
+    info = demo_info_data(contents.on(DEMO_INFO_TOPIC)[-1][1])
+    outcome = trial_outcome_data(contents.on(TRIAL_OUTCOME_TOPIC)[-1][1])
+    if not info.labelled:
+        raise BagError(Path(bag), "the trial has no label")
+    return TrialRecord(trial_id=outcome.trial_id, bag_path=str(bag), success=info.success,
+                       failure_mode=info.failure_mode, reward=info.reward, grade=outcome.grade,
+                       label_source=outcome.label_source, duration=outcome.duration,
+                       note=outcome.note)
+
+
+def _write_atomically(path: Path, text: str) -> None:
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w") as handle:
+            handle.write(text)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise

@@ -1,0 +1,169 @@
+"""The trial manager over DDS with the real sim bridge and learner processes: labelled sessions,
+the baseline that keeps failing, resuming after a node is killed, and bad labels."""
+import math
+import signal
+import threading
+
+import pytest
+from rclpy.action import ActionClient
+
+from lff_msgs.action import RunSession
+from lff_msgs.msg import TrialOutcome
+from lff_msgs.srv import LabelTrial
+from lff_learner.nodes.learner import STATUS_QOS
+from lff_learner.session import SessionDirectory, read_trial
+
+
+def start_nodes(launch, session_dir, method="dmm", seed=1):
+    launch.run("lff_sim_bridge", "sim", name="sim", wait_node="sim_bridge",
+               params={"robot": "wam", "task": "flipup", "seed": seed})
+    launch.run("lff_learner", "learner", name="learner", wait_node="learner",
+               params={"method": method, "seed": seed,
+                       "model_dir": str(SessionDirectory(session_dir).model_dir)})
+    launch.run("lff_learner", "trial_manager", name="trial_manager", wait_node="trial_manager")
+
+
+class Session:
+    """An action client running one RunSession goal, collecting its feedback."""
+
+    def __init__(self, ros):
+        self.ros = ros
+        self.client = ActionClient(ros.node, RunSession, "/trial_manager/run_session")
+        assert self.client.wait_for_server(timeout_sec=30)
+        self.feedback = []
+        self.handle = None
+
+    def send(self, **goal):
+        sent = self.client.send_goal_async(RunSession.Goal(**goal),
+                                           feedback_callback=lambda m: self.feedback.append(
+                                               m.feedback))
+        self.handle = self._wait(sent, 30)
+        return self.handle
+
+    def result(self, timeout=240):
+        return self._wait(self.handle.get_result_async(), timeout).result
+
+    @staticmethod
+    def _wait(future, timeout):
+        done = threading.Event()
+        future.add_done_callback(lambda _f: done.set())
+        assert done.wait(timeout), "no answer from the trial manager"
+        return future.result()
+
+
+def goal(bags, session_dir, **kw):
+    return dict(task="flipup", demo_bags=bags, session_dir=str(session_dir), seed=1, **kw)
+
+
+def test_mean_baseline_keeps_failing(ros, launch, tmp_path, flipup_demo_bags):
+    start_nodes(launch, tmp_path / "s", method="mean")
+    session = Session(ros)
+    assert session.send(**goal(flipup_demo_bags, tmp_path / "s", method="mean",
+                               max_trials=4)).accepted
+    result = session.result()
+    assert not result.success and result.trials == 4, result.message
+    assert [fb.trial_id for fb in session.feedback] == [1, 2, 3, 4]
+    assert not any(fb.success for fb in session.feedback)
+    records = SessionDirectory(tmp_path / "s").completed()
+    assert [r.trial_id for r in records] == [1, 2, 3, 4]
+    assert all(r.label_source == "auto" for r in records)
+
+
+def test_human_labels_drive_the_session(ros, launch, tmp_path, flipup_demo_bags):
+    start_nodes(launch, tmp_path / "s")
+    pending = ros.subscribe(TrialOutcome, "/trial_manager/pending_label", STATUS_QOS)
+    labels = ros.client(LabelTrial, "/trial_manager/label_trial")
+    session = Session(ros)
+    # nothing waits for a label yet
+    early = ros.call(labels, LabelTrial.Request(trial_id=1, success=False, reward=math.nan))
+    assert not early.ok and "no trial is waiting" in early.message
+    assert session.send(**goal(flipup_demo_bags, tmp_path / "s", label_mode="human",
+                               max_trials=5)).accepted
+    answers = [(False, TrialOutcome.GRADE_NO_CHANGE), (False, TrialOutcome.GRADE_BETTER),
+               (True, TrialOutcome.GRADE_BETTER)]
+    for trial_id, (success, grade) in enumerate(answers, start=1):
+        waiting = pending.wait_for(predicate=lambda m: m and m[-1].trial_id == trial_id,
+                                   timeout=120)[-1]
+        assert waiting.label_source == "auto" and "the sim's verdict" in waiting.note
+        wrong = ros.call(labels, LabelTrial.Request(trial_id=trial_id + 7, success=True,
+                                                    reward=math.nan))
+        assert not wrong.ok and f"trial {trial_id} is the one waiting" in wrong.message
+        bad_grade = ros.call(labels, LabelTrial.Request(trial_id=trial_id, grade=3,
+                                                        reward=math.nan))
+        assert not bad_grade.ok and "grade" in bad_grade.message
+        reply = ros.call(labels, LabelTrial.Request(trial_id=trial_id, success=success,
+                                                    grade=grade, reward=math.nan,
+                                                    note=f"person {trial_id}"))
+        assert reply.ok, reply.message
+    result = session.result()
+    assert result.success and result.first_success == 3 and result.trials == 3
+    records = SessionDirectory(tmp_path / "s").completed()
+    assert [(r.success, r.grade, r.label_source) for r in records] == [
+        (False, 0, "human"), (False, 1, "human"), (True, 1, "human")]
+    assert records[1].note == "person 2" and records[1].weight == 2.0
+
+
+def test_learner_killed_mid_session_resumes_without_losing_a_trial(ros, launch, tmp_path,
+                                                                   flipup_demo_bags):
+    start_nodes(launch, tmp_path / "s", method="mean")
+    outcomes = ros.subscribe(TrialOutcome, "/trial_manager/trial_outcome")
+    session = Session(ros)
+    assert session.send(**goal(flipup_demo_bags, tmp_path / "s", method="mean",
+                               max_trials=4)).accepted
+    outcomes.wait_for(2, timeout=120)
+    learner = next(p for p in launch.processes if p.name == "learner")
+    learner.signal_group(signal.SIGKILL)
+    learner.popen.wait(10)
+    launch.run("lff_learner", "learner", name="learner_again", wait_node="learner",
+               params={"method": "mean", "seed": 1,
+                       "model_dir": str(SessionDirectory(tmp_path / "s").model_dir)})
+    result = session.result()
+    assert result.trials == 4, result.message
+    records = SessionDirectory(tmp_path / "s").completed()
+    assert [r.trial_id for r in records] == [1, 2, 3, 4]
+    assert [read_trial(b).trial_id for b in result.bag_paths] == [1, 2, 3, 4]
+    restarted = launch.processes[-1].log_text()
+    assert "resumed" in restarted
+    manager = next(p for p in launch.processes if p.name == "trial_manager").log_text()
+    # the model holds every failed trial once: demos + 4 merged trials
+    assert "update 4;" in restarted and "update 5;" not in restarted + manager
+
+
+def test_restarted_manager_continues_the_session(ros, launch, tmp_path, flipup_demo_bags):
+    start_nodes(launch, tmp_path / "s", method="mean")
+    outcomes = ros.subscribe(TrialOutcome, "/trial_manager/trial_outcome")
+    session = Session(ros)
+    assert session.send(**goal(flipup_demo_bags, tmp_path / "s", method="mean",
+                               max_trials=3)).accepted
+    outcomes.wait_for(1, timeout=120)
+    manager = next(p for p in launch.processes if p.name == "trial_manager")
+    manager.signal_group(signal.SIGKILL)
+    manager.popen.wait(10)
+    done_before = len(SessionDirectory(tmp_path / "s").completed())
+    assert done_before >= 1
+    launch.run("lff_learner", "trial_manager", name="trial_manager_again",
+               wait_node="trial_manager")
+    again = Session(ros)
+    assert again.send(**goal(flipup_demo_bags, tmp_path / "s", method="mean",
+                             max_trials=3)).accepted
+    result = again.result()
+    assert result.trials == 3
+    assert [fb.trial_id for fb in again.feedback] == list(range(done_before + 1, 4))
+    assert [r.trial_id for r in SessionDirectory(tmp_path / "s").completed()] == [1, 2, 3]
+    # a session directory answers only to its own settings
+    other = Session(ros)
+    assert other.send(**goal(flipup_demo_bags, tmp_path / "s", method="dmm",
+                             max_trials=3)).accepted
+    refused = other.result()
+    assert not refused.success and "holds another session" in refused.message
+
+
+@pytest.mark.slow
+def test_auto_labelled_dmm_session_reaches_success(ros, launch, tmp_path, flipup_demo_bags):
+    start_nodes(launch, tmp_path / "s", method="dmm", seed=1)
+    session = Session(ros)
+    assert session.send(**goal(flipup_demo_bags, tmp_path / "s", max_trials=20)).accepted
+    result = session.result(timeout=600)
+    assert result.success, result.message
+    assert (tmp_path / "s" / "session.png").is_file()
+    assert read_trial(result.bag_paths[-1]).success
