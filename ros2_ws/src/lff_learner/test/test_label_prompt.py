@@ -14,7 +14,7 @@ def test_prompt_asks_until_the_answers_are_valid():
     assert (request.trial_id, request.success, request.grade) == (4, False, 1)
     assert request.note == "it flew far" and math.isnan(request.reward)
     assert "trial 4 of flipup ended; the sim says failure (too_much), reward 0.300" == said[0]
-    assert "please answer y or n" in said and "please answer b, n or w" in said
+    assert "  please answer y or n" in said and "  please answer b, n or w" in said
 
 
 def test_enter_means_no_change():
