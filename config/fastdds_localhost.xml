@@ -21,6 +21,14 @@
     </transport_descriptors>
     <participant profile_name="lff_loopback_participant" is_default_profile="true">
       <rtps>
+        <builtin>
+          <discovery_config>
+            <!-- A participant that dies without saying goodbye (a killed node) leaves the graph
+                 after 3 s instead of Fast DDS's default 20 s, so its peers notice quickly. -->
+            <leaseDuration><sec>3</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
         <userTransports>
           <transport_id>lff_udp_loopback</transport_id>
           <transport_id>lff_shm</transport_id>
