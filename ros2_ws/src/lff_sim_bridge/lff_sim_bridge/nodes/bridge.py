@@ -20,7 +20,9 @@ steps only when a command arrives, re-publishing the unchanged state every
 ``lockstep_timeout`` for late subscribers. Then each accepted command integrates one control
 period and the new state is published, from inside the command's call. When commands stop for
 ``lockstep_timeout`` it warns once and free-runs at wall rate with the last command, until a
-command arrives again.
+command arrives again. With teach joints, an accepted ``~/guide`` message counts as a command
+(it steps one period with the controlled joints' last command), so a demonstrator answering
+each state with its guide torques clocks the sim exactly as a controller does.
 """
 from __future__ import annotations
 
@@ -35,7 +37,7 @@ import numpy as np
 
 from lff_sim_bridge.robot import load_robot
 from lff_sim_bridge.sim import JointStateSample, Simulation
-from lff_sim_bridge.task import Outcome
+from lff_sim_bridge.task import Outcome, get_task
 
 from .sim_config import SimConfig
 
@@ -221,17 +223,16 @@ class SimBridge:
             if self._phase is Phase.REALTIME:
                 self._pending = velocity
                 return
-            if self._paused or not self._step(velocity):
-                return
-            if self._phase is Phase.FREE_RUN:
-                self._log.info("commands again: resuming lockstep")
-            self._phase = Phase.LOCKSTEP
+            self._lockstep(velocity)
 
     def guide(self, names: Sequence[str], torques: Sequence[float]) -> None:
         """Teach mode: guide torques [N m] on teach joints, held until named again or reset.
 
-        Names that are not teach joints, a length mismatch or a non-finite torque are logged
-        (throttled) and ignored.
+        Names that are not teach joints are logged (throttled) and ignored, the others apply; a
+        length mismatch or a non-finite torque is logged and the whole message ignored.
+        Lockstep: an accepted message (teach joints exist, lengths match, torques finite) then
+        steps one period, unless paused, as a command would; realtime: the torques act from the
+        next wall-clock step.
         """
         if len(names) != len(torques):
             self._warn("guide-length", f"guide: expected one effort per name; got {len(names)} "
@@ -247,6 +248,9 @@ class SimBridge:
                 self._sim.set_guide({n: t for n, t in zip(names, torques) if n in teach})
             except ValueError as err:
                 self._warn("guide-value", f"guide: {err}; ignored")
+                return
+            if teach and self._phase is not Phase.REALTIME:
+                self._lockstep(None)
 
     def set_paused(self, paused: bool) -> str:
         """Stop (True) or resume (False) stepping in both modes.
@@ -319,6 +323,15 @@ class SimBridge:
             return position
 
     # -- stepping ------------------------------------------------------------------------------
+
+    def _lockstep(self, velocity: Sequence[float] | None) -> None:
+        """A command or a guide arrived in lockstep: step one period (None: the last command),
+        unless paused or refused."""
+        if self._paused or not self._step(velocity):
+            return
+        if self._phase is Phase.FREE_RUN:
+            self._log.info("commands again: resuming lockstep")
+        self._phase = Phase.LOCKSTEP
 
     def _stamp_ns(self) -> int:
         return round(self._periods * self._sim.control_period * 1e9)
@@ -413,10 +426,15 @@ class SimBridge:
         for field in ("controlled_joints", "teach_joints"):
             # The robot names an unknown joint "joint"; the user knows the parameter.
             _renamed(robot.indices, {"joint": field})(getattr(c, field))
+        controlled = c.controlled_joints or None
+        if controlled is None and task and c.teach_joints:
+            # Teaching a task's own joint by hand: the task's other joints stay commanded.
+            controlled = tuple(j for j in get_task(task).controlled_joints
+                               if j not in c.teach_joints)
         return _renamed(Simulation, _PARAMETER_OF_ARGUMENT)(
             robot, task or None, seed=stream, control_rate=c.rate, timestep=c.timestep,
-            controlled_joints=c.controlled_joints or None,
-            gravity_compensation=c.gravity_compensation, teach_joints=c.teach_joints)
+            controlled_joints=controlled, gravity_compensation=c.gravity_compensation,
+            teach_joints=c.teach_joints)
 
     def _open_viewer(self) -> None:
         """Open MuJoCo's viewer, or log why not (MuJoCo exits the process without a display)."""

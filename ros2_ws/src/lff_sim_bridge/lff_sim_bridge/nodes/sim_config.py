@@ -33,8 +33,8 @@ PARAMETERS: dict[str, ParameterSpec] = {
     "rate": ParameterSpec(500.0, "control rate [Hz]: one command / one /joint_states per period"),
     "timestep": ParameterSpec(0.002, "MuJoCo timestep [s]; 1/rate must be a whole multiple"),
     "controlled_joints": ParameterSpec([], "joints commanded by command_topic, in command order; "
-                                           "empty: the task's (no task: every servoed joint "
-                                           "that is not a teach joint)"),
+                                           "empty: the task's but its teach joints (no task: "
+                                           "every servoed joint that is not a teach joint)"),
     "command_topic": ParameterSpec("/velocity_controller/commands",
                                    "std_msgs/Float64MultiArray velocity commands [rad/s] in "
                                    "controlled_joints order"),
@@ -42,7 +42,8 @@ PARAMETERS: dict[str, ParameterSpec] = {
     "initial_position": ParameterSpec([], "controlled joints' start positions [rad]; empty: the "
                                           "task's (else the robot's home pose)"),
     "teach_joints": ParameterSpec([], "passive, gravity-compensated joints moved by ~/guide "
-                                      "torques (teach mode)"),
+                                      "torques (teach mode; in lockstep each guide message "
+                                      "steps one period)"),
     "publish_clock": ParameterSpec(True, "publish /clock (sim time) at every control period"),
     "lockstep_timeout": ParameterSpec(0.2, "lockstep: wall time [s] without a command after "
                                            "which the sim re-publishes its waiting state, or "
