@@ -52,11 +52,6 @@ from lff_learner.policy import PolicyOptions
 
 STATUS_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
-#: Sensor-data QoS keeping only the newest state: a controller that falls behind acts on the
-#: latest state instead of working through a backlog (which would also answer one lockstep
-#: state several times).
-STATE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT,
-                       durability=DurabilityPolicy.VOLATILE)
 
 #: Declared parameters: name -> (default, description). config/learner.yaml holds the same.
 PARAMETERS: dict[str, tuple[Any, str]] = {
@@ -125,7 +120,7 @@ class LearnerNode(Node):
             Float64MultiArray, self._param("command_topic"), qos_profile_sensor_data)
         self._command = Float64MultiArray()
         self.create_subscription(JointState, self._param("state_topic"), self._on_state,
-                                 STATE_QOS)
+                                 qos_profile_sensor_data)
         self.create_service(FitModel, "~/fit", self._on_fit)
         self.create_service(QueryVelocity, "~/query_velocity", self._on_query)
         self.create_service(Trigger, "~/start_trial", self._on_start_trial)
