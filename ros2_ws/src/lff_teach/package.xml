@@ -11,11 +11,14 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>lff_msgs</exec_depend>
+  <!-- the demonstrators and the replay use the task API and the Simulation -->
+  <exec_depend>lff_sim_bridge</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
   <!-- rosbags, mcap and mcap-ros2-support come from PyPI -->
   <test_depend>python3-pytest</test_depend>
 

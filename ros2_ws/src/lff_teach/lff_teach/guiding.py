@@ -12,9 +12,10 @@ decided here, without ROS, so the node only translates messages:
 - in lockstep (the sim steps one period per guide message) every state must be exactly one
   period after the one answered; a gap means something else stepped the sim, and the
   demonstration is no longer reproducible from its seed: the loop stops with a problem;
-- the sim's verdict (its stamp) ends the demonstration ``tail`` periods later: the state of that
-  period is the last one, received but not answered, so the demonstration holds
-  ``end + 1`` states.
+- the demonstration ends ``tail`` periods after both the sim's verdict (its stamp) and the end
+  of the hand's motion (a person finishes the motion even when the block has already fallen
+  back): the state of that period is the last one, received but not answered, so the
+  demonstration holds ``end + 1`` states.
 """
 from __future__ import annotations
 
@@ -30,7 +31,7 @@ class GuidingLoop:
     hand : the hand's torques by period
     period_ns : the sim's control period [ns], > 0
     floor_ns : states stamped at or before this [ns] belong to an earlier trial
-    tail : periods to go on guiding after the period of the verdict, >= 0
+    tail : periods to go on guiding after the verdict and the hand's motion, >= 0
     lockstep : expect one sim step per guide message (see the module docstring)
     """
 
@@ -88,7 +89,7 @@ class GuidingLoop:
         """The sim's verdict, stamped ``stamp_ns`` [ns] (the state that decided it)."""
         if self.done or self.end is not None or self.first_ns is None:
             return
-        self.end = self.period_of(stamp_ns) + self.tail
+        self.end = max(self.period_of(stamp_ns), self.hand.end_period) + self.tail
         if self.last_period > self.end:
             late = self.last_period - self.end
             if self.lockstep:

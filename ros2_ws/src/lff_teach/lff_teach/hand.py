@@ -233,6 +233,10 @@ class GuidingHand:
         the tremor repeats from its start
     variability : its tremor settings are used (the rest is already in ``motion``)
 
+    Attributes
+    ----------
+    end_period : the period from which the reference rests at the end position
+
     Notes
     -----
     Time is counted in control periods since the first state of the demonstration, so the
@@ -248,6 +252,7 @@ class GuidingHand:
         first = round(motion.onset / self.dt)
         moving = minimum_jerk(motion.start, motion.end, motion.duration, self.dt)[:n - first]
         velocity[first:first + moving.size] = moving
+        self.end_period = first + moving.size
         # velocity[k] is the mean over period k, so positions at the period starts are its
         # running sum and the velocity at a period start is the mean of the two around it.
         before = np.concatenate([[0.0], velocity[:-1]])

@@ -113,8 +113,9 @@ def test_the_hand_moves_a_passive_joint_along_its_reference():
     assert q[-1] == pytest.approx(start + 0.5, abs=2e-3)
 
 
-def hand_of(periods=100):
-    return GuidingHand(motion(onset=0.0, duration=periods * DT / 2), HandGains(1.0), DT,
+def hand_of(periods=100, moving=2):
+    """A hand whose motion takes ``moving`` periods from the start."""
+    return GuidingHand(motion(onset=0.0, duration=moving * DT), HandGains(1.0), DT,
                        horizon=periods * DT, variability=STILL)
 
 
@@ -125,10 +126,19 @@ def test_the_loop_answers_each_new_state_once_from_the_first_after_the_floor():
     assert loop.on_state(11 * PERIOD_NS, 0.6, 0.0) is None       # re-published
     assert loop.on_state(12 * PERIOD_NS, 0.6, 0.0) is not None   # period 1
     loop.on_outcome(12 * PERIOD_NS)                              # decided in period 1
-    answered = [loop.on_state(k * PERIOD_NS, 0.6, 0.0) for k in range(13, 17)]
-    # periods 2, 3, 4 are the tail; period 4 is the last state, not answered
-    assert [a is not None for a in answered] == [True, True, False, False]
-    assert loop.done and not loop.problem and loop.expected_states == 5
+    answered = [loop.on_state(k * PERIOD_NS, 0.6, 0.0) for k in range(13, 18)]
+    # the motion ends with period 2; periods 2, 3, 4 are the tail; period 5 is the last
+    # state, not answered
+    assert [a is not None for a in answered] == [True, True, True, False, False]
+    assert loop.done and not loop.problem and loop.expected_states == 6
+
+
+def test_the_demonstration_lasts_until_the_hand_has_finished_its_motion():
+    loop = GuidingLoop(hand_of(moving=20), PERIOD_NS, floor_ns=-1, tail=3)
+    loop.on_state(0, 0.6, 0.0)
+    loop.on_outcome(0)                                            # decided at once
+    answered = [loop.on_state(k * PERIOD_NS, 0.6, 0.0) is not None for k in range(1, 25)]
+    assert answered == [True] * 22 + [False, False] and loop.expected_states == 24
 
 
 def test_the_loop_fails_when_something_else_steps_the_sim():
