@@ -93,6 +93,19 @@ def test_each_task_names_its_attempts(name):
         task.reference_attempt("nope")
 
 
+@pytest.mark.parametrize("name", ["flipup", "basket", "nao_basket"])
+def test_the_mean_of_the_two_reference_failures_fails_too_slow(name):
+    """Their midpoint (where Balanced Mean starts, 001) and their harmonic mean (where a mean
+    velocity over position lands when each failure counts by the time it spends there, as in
+    one mixture fitted to both) both lie below the window: averaging them does not succeed."""
+    task = get_task(name)
+    sim = Simulation(task.robot, task)
+    slow, fast = (task.attempt_peaks[kind] for kind in task.failure_modes)
+    for peak in (0.5 * (slow + fast), 2.0 * slow * fast / (slow + fast)):
+        assert peak < task.success_window[0]
+        assert play(sim, task.attempt(peak)).failure_mode == task.failure_modes[0], peak
+
+
 def test_rollout_steps_until_the_verdict_and_play_returns_it():
     task = get_task("flipup")
     sim = Simulation("wam", task)

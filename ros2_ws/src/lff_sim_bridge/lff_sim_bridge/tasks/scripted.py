@@ -27,9 +27,14 @@ if TYPE_CHECKING:
 
 PEAK_FACTOR = 1.875
 """Peak velocity of a minimum-jerk motion over its mean velocity, ``|q1 - q0| / T``."""
-REFERENCE_FACTORS = (0.6, 1.4)
-"""Peak velocities of the reference failures, as multiples of the success window's centre:
-clearly too slow and clearly too fast."""
+REFERENCE_FACTORS = (0.4, 1.3)
+"""Peak velocities of the reference failures, as multiples of the success window's centre: far
+too slow and clearly too fast, as a person who failed once far too gently and once too hard.
+Asymmetric, so that the mean of the two fails too (001 Sect. V), whichever mean a learner
+lands on: their midpoint (0.85 times the centre, where Balanced Mean starts) and their harmonic
+mean (0.61: a mixture fitted to both weighs each by the time it spends at a position, which
+pulls its mean velocity from the midpoint towards there) both lie below the window. No pair with both above it
+exists within the velocity limits: the harmonic mean stays near the slower failure."""
 
 
 def _finite(value: float, field: str) -> float:
