@@ -33,8 +33,9 @@ too slow and clearly too fast, as a person who failed once far too gently and on
 Asymmetric, so that the mean of the two fails too (001 Sect. V), whichever mean a learner
 lands on: their midpoint (0.85 times the centre, where Balanced Mean starts) and their harmonic
 mean (0.61: a mixture fitted to both weighs each by the time it spends at a position, which
-pulls its mean velocity from the midpoint towards there) both lie below the window. No pair with both above it
-exists within the velocity limits: the harmonic mean stays near the slower failure."""
+pulls its mean velocity from the midpoint towards there) both lie below the window. No pair
+with both above it exists within the velocity limits: the harmonic mean stays near the slower
+failure."""
 
 
 def _finite(value: float, field: str) -> float:
