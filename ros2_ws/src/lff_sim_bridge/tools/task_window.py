@@ -7,18 +7,20 @@ Usage (from the repository root, after ``source env.sh``)::
     python ros2_ws/src/lff_sim_bridge/tools/task_window.py --tasks flipup --out -   # print only
 
 For every registered 1-D task the family of minimum-jerk attempts from the task's start to its
-end position (lff_sim_bridge.tasks.scripted) is swept in peak velocity, from 0.5 to 1.5 times the
+end position (lff_sim_bridge.tasks.scripted) is swept in peak velocity, from 0.3 to 1.5 times the
 centre of the task's documented success window, and each attempt is played in the in-process
 Simulation to its verdict. Reported per task:
 
 - the measured window: the longest run of successful attempts of the sweep (its edges are where
   the neighbouring attempts fail), and any success outside it;
 - the window's width relative to its centre, and the fraction of the attempts between the two
-  reference failures (0.6 and 1.4 times the centre: clearly too slow, clearly too fast) that
-  succeed;
+  reference failures (0.4 and 1.3 times the centre: far too slow, too fast) that succeed;
 - whether attempts at the window's centre and +-2 % around it succeed;
-- the reference attempts' outcomes, and any contact of the robot with the scene other than the
-  task's own object (the block, the catapult's pad; the NAO's ball never touches the robot);
+- the reference attempts' outcomes, and those of the attempts at the references' midpoint and
+  at their harmonic mean (the two means of the failures a learner may land on), which must fail
+  too;
+- any contact of the robot with the scene other than the task's own object (the block, the
+  catapult's pad; the NAO's ball never touches the robot);
 - the outcome along the sweep: failure mode, reward, verdict time and the monitor's note.
 
 The sweep is deterministic (each attempt is played from a reset with seed 0).
@@ -37,7 +39,7 @@ from lff_sim_bridge.task import Outcome, get_task, task_names
 from lff_sim_bridge.tasks.scripted import REFERENCE_FACTORS, Attempt, ScriptedTask, rollout
 
 REPO = Path(__file__).resolve().parents[4]
-SWEEP = (0.5, 1.5)
+SWEEP = (0.3, 1.5)
 """The sweep's range of peak velocities, as multiples of the window's centre."""
 REFERENCE = REFERENCE_FACTORS
 """The reference failures' peak velocities, as multiples of the window's centre."""
@@ -121,7 +123,11 @@ def study(name: str, points: int) -> tuple[str, list[str]]:
               for f in (1 - ROBUSTNESS, 1.0, 1 + ROBUSTNESS)] if run else [False]
     references = {kind: play(sim, task.reference_attempt(kind), ours)
                   for kind in task.attempt_peaks}
-    unexpected = sorted({g for t in trials + list(references.values()) for g in t.touched}
+    slow, fast = (references[kind].peak for kind in task.failure_modes)
+    means = {"midpoint": play(sim, task.attempt(0.5 * (slow + fast)), ours),
+             "harmonic mean": play(sim, task.attempt(2.0 * slow * fast / (slow + fast)), ours)}
+    unexpected = sorted({g for t in [*trials, *references.values(), *means.values()]
+                         for g in t.touched}
                         - set(TOOLS.get(name, ())))
     limit = float(sim.robot.velocity_limit[sim.robot.index(task.joint)])
 
@@ -148,6 +154,9 @@ def study(name: str, points: int) -> tuple[str, list[str]]:
         "- reference attempts (`reference_attempt(kind)`): " + "; ".join(
             f"{kind} {t.peak:.3f} rad/s ({t.attempt.duration:.3f} s) -> {label(t.outcome)}, "
             f"reward {t.outcome.reward:.3g}" for kind, t in references.items()),
+        "- means of the reference failures: " + "; ".join(
+            f"{kind} {t.peak:.3f} rad/s -> {label(t.outcome)}, reward {t.outcome.reward:.3g}"
+            for kind, t in means.items()),
         f"- the robot touched: {', '.join(TOOLS.get(name, ())) or 'nothing'} (its task object)"
         + (f"; UNEXPECTED: {', '.join(unexpected)}" if unexpected else "; nothing else"),
         "",
@@ -163,7 +172,8 @@ def study(name: str, points: int) -> tuple[str, list[str]]:
     summary = [f"{name}: window {low:.3f} .. {high:.3f} rad/s, {fraction:.0%} of the "
                f"reference range, {(high - low) / measured_centre:.1%} of its centre, "
                f"+-2 %: {robust}, references "
-               + ", ".join(f"{kind}->{label(t.outcome)}" for kind, t in references.items())
+               + ", ".join(f"{kind}->{label(t.outcome)}" for kind, t in
+                           [*references.items(), *means.items()])
                + (f", robot touched {unexpected}" if unexpected else "")]
     summary.append("  " + "".join("S" if t.outcome.success else label(t.outcome)[0]
                                   for t in trials))
@@ -192,7 +202,7 @@ the window's edges.
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--tasks", nargs="*", default=None, help="default: all registered")
-    parser.add_argument("--points", type=int, default=81, help="attempts per sweep")
+    parser.add_argument("--points", type=int, default=97, help="attempts per sweep")
     parser.add_argument("--out", default=str(REPO / "docs" / "tasks.md"),
                         help="markdown report to write, '-' for none")
     args = parser.parse_args(argv)

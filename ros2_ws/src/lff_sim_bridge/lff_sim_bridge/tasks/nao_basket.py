@@ -4,16 +4,20 @@ The scene (``models/nao_basket.xml``): NAO (torso fixed) holds a 50 mm foam ball
 hand, the straight arm raised up and back (``RShoulderPitch`` -2.0 rad, 25 deg behind the
 vertical); a basket, inside 0.08 x 0.08 x 0.06 m, stands on the floor 0.40 m in front of the
 robot, on the throwing arm's line. The throw is made with ``RShoulderPitch`` alone, from
-:attr:`NaoBasket.start_position` (-2.0 rad) to :attr:`NaoBasket.end_position` (-1.3 rad, the
-arm 15 deg in front of the vertical), and the hand lets go of the ball (the weld ``grip`` is
+:attr:`NaoBasket.start_position` (-2.0 rad) to :attr:`NaoBasket.end_position` (-0.9 rad, the
+arm 38 deg in front of the vertical), and the hand lets go of the ball (the weld ``grip`` is
 switched off) when ``RShoulderPitch`` passes :attr:`NaoBasket.release_angle` (-1.7 rad), where
-the hand moves forward and 7 deg up; the arm then slows to its end.
+the hand moves forward and 7 deg up; the arm then swings on to its end.
 
 The human throws of the IAS-Lab data set are to be refined into this range,
-``lff_teach.refinement.ThrowRefinement(target=(task.start_position, task.end_position))``:
-rescaled into the whole joint range (4.17 rad) they peak at 19-47 rad/s, into these 0.7 rad at
-3.2-7.9 rad/s, within the joint's 8.27 rad/s, and the success window (about 4.0-4.7 rad/s)
-lies among them.
+``lff_teach.refinement.ThrowRefinement(target=(task.start_position, task.end_position))``.
+The refined throws keep about the same speed along the whole range (the elbow's extension,
+which the refinement keeps, is under way where it starts and ends), so the ball's flight is set
+by that speed where the hand lets it go. Rescaled into these 1.1 rad, the 34 usable synthetic
+throws (``lff_teach.synthetic_skeleton``, seed 0) let go of it at 2.4-5.6 rad/s and 12 of them
+land in the basket, 15 short, 7 long (``tools/human_throws.py``; 002 found 11 of its 34 in).
+Into a range ending at -1.3 rad they were all but one short: the refinement's time scale is the
+human's, so the narrower the range, the slower the throw.
 
 - Success: the ball comes to rest in the basket, reward 1.
 - Failure: ``d`` is the ball's horizontal distance past the basket's centre, along the throw,
@@ -44,7 +48,7 @@ BASKET_WALLS = ("basket_near", "basket_far", "basket_left", "basket_right")
 class NaoBasket(ScriptedTask):
     """The NAO basket throw (module docstring).
 
-    Success window (docs/tasks.md): minimum-jerk throws from -2.0 to -1.3 rad whose peak
+    Success window (docs/tasks.md): minimum-jerk throws from -2.0 to -0.9 rad whose peak
     velocity lies in :attr:`success_window` succeed; slower ones fall short, faster ones long.
     :meth:`update` also lets go of the ball, switching the weld off in ``data``.
     """
@@ -60,12 +64,12 @@ class NaoBasket(ScriptedTask):
         "RElbowRoll": 0.04,
         "RWristYaw": 0.0,
     })
-    end_position = -1.3
+    end_position = -0.9
     release_angle = -1.7
     """RShoulderPitch [rad] at which the hand lets go of the ball."""
     timeout = 4.0
     failure_modes = ("short", "long")
-    success_window = (3.94, 4.69)
+    success_window = (4.52, 5.38)
 
     def reset(self, model: mujoco.MjModel, data: mujoco.MjData,
               rng: np.random.Generator) -> None:
