@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from lff_learner.processes import ProcessGroup, ros2_run
 from lff_msgs.msg import TrialOutcome
@@ -26,6 +27,8 @@ from lff_sim_bridge.nodes.sim import OUTCOME_QOS
 from lff_sim_bridge.nodes.sim_config import SimConfig
 from lff_sim_bridge.task import get_task
 from lff_teach.bags import read_bag, read_demonstration
+from lff_teach.nodes.demonstrator import Demonstrator
+from lff_teach.nodes.skeleton_demonstrator import SkeletonDemonstrator
 from lff_teach.refinement import ThrowRefinement, refine_skeleton_throw
 from lff_teach.synthetic_skeleton import throw_over_head
 
@@ -33,6 +36,7 @@ SHOULDER = "wam/shoulder_pitch_joint"
 PERIOD_NS = 2_000_000
 FLIPUP = get_task("flipup")
 NAO = get_task("nao_basket")
+CONFIG = Path(__file__).resolve().parents[1] / "ros2_ws/src/lff_teach/config"
 _names = itertools.count()
 
 
@@ -42,6 +46,21 @@ def unique(prefix: str) -> str:
 
 def stamp_ns(msg) -> int:
     return msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+
+
+# -- the shipped defaults ------------------------------------------------------------------------
+
+@pytest.mark.parametrize("node_class, file", [(Demonstrator, "demonstrator.yaml"),
+                                              (SkeletonDemonstrator,
+                                               "skeleton_demonstrator.yaml")])
+def test_the_config_files_hold_the_declared_defaults(ros, node_class, file):
+    node = node_class()  # in the test's own context, not spun: its parameters as declared
+    try:
+        declared = {name: p.value for name, p in node.get_parameters_by_prefix("").items()
+                    if name not in ("use_sim_time", "start_type_description_service")}
+    finally:
+        node.destroy_node()
+    assert yaml.safe_load((CONFIG / file).read_text())["/**"]["ros__parameters"] == declared
 
 
 # -- the sim bridge's guide stepping, in-process ------------------------------------------------
