@@ -26,8 +26,9 @@ block's underside instead of dragging it towards the robot.
   <include file="wam.xml"/>
 
   <worldbody>
+    <!-- Half transparent, so that renderings from the front show the hand under the block. -->
     <geom name="bench" type="box" pos="1.112 0 0.252" size="0.2 0.15 0.252"
-          rgba="0.6 0.45 0.3 1"/>
+          rgba="0.6 0.45 0.3 0.35"/>
     <body name="block" pos="0.93 0 0.533">
       <freejoint name="block"/>
       <geom name="block" type="box" size="0.06 0.029 0.029" mass="0.012"
