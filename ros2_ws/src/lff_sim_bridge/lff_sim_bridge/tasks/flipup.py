@@ -4,7 +4,7 @@ The scene (``models/flipup.xml``): a square foam block, 0.12 x 0.058 x 0.058 m a
 a bench (top 0.504 m), its near end protruding 42 mm over the bench's edge towards the robot.
 ``wam/shoulder_pitch_joint`` (the one joint with the lever arm for the job: the WAM's wrist
 joints move the hand at most 0.12 m/s at their 2 rad/s limit) swings the hand up from 1.66 to
-1.2 rad. The hand starts 0.13 m below the block and comes from below (000 Sect. 4.1): the rim
+1.2 rad. The hand starts 0.14 m below the block and comes from below (000 Sect. 4.1): the rim
 of its palm, which faces the bench, meets the block's underside on its way up, when the joint
 has travelled 35 % of the way, near the peak of a bell-shaped velocity profile, and has slid
 off the block 0.05 rad later: the block's flight, and so the outcome, is set by the hand's
