@@ -27,4 +27,6 @@
     trial_id: 1                   # the sim stamps it on its verdict
     tail: 0.2                     # [s] guiding after the verdict, then the take stops
     lockstep: true                # the sim steps once per guide: anything else fails the run
+    max_rate: 1000.0              # most guides per wall second (lockstep: 2 x real time)
+    settle: 0.2                   # [s] for the teach node to write the last states before the stop
     timeout: 60.0                 # [s] for each wait (services, the demonstration)

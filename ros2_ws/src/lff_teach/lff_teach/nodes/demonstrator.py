@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 import threading
+import time
 from typing import Any
 
 import rclpy
@@ -116,6 +117,10 @@ class Demonstrator(Node):
         self.tail = declare_number(self, "tail", 0.2, "guiding after the verdict [s]")
         self.lockstep = declare(self, "lockstep", True, "the sim steps once per guide message "
                                 "(lockstep mode): anything else fails the demonstration")
+        self.max_rate = declare_number(self, "max_rate", 1000.0, "most guides per second of "
+                                       "wall time (lockstep: control periods per second)")
+        self.settle = declare_number(self, "settle", 0.2, "wall time [s] the teach node gets to "
+                                     "write the last states before the take is stopped")
         self.timeout = declare_number(self, "timeout", 60.0,
                                       "wall time [s] for each wait (services, the demonstration)")
         self._check_parameters()
@@ -138,6 +143,7 @@ class Demonstrator(Node):
         self._newest_ns = -1
         self._joint_index: int | None = None
         self._outcome: TrialOutcome | None = None
+        self._paced_from = 0.0  # perf_counter of the first guide [s]
         prefix = f"/{sim_node.strip('/')}"
         # Topics before services: the sim learns of the guide publisher no later than of the
         # clients whose answered calls precede the first guide. The verdict's subscription
@@ -161,7 +167,7 @@ class Demonstrator(Node):
             raise ValueError(f"parameter seed must be an int >= 0, got {self.seed}")
         if self.trial_id < 0 or self.trial_id > 2**32 - 1:
             raise ValueError(f"parameter trial_id must be a uint32, got {self.trial_id}")
-        for name in ("tail", "timeout"):
+        for name in ("tail", "timeout", "max_rate", "settle"):
             if getattr(self, name) <= 0.0:
                 raise ValueError(f"parameter {name} must be > 0, got {getattr(self, name)}")
 
@@ -182,11 +188,20 @@ class Demonstrator(Node):
                 self._joint_index = list(msg.name).index(self.task.joint)
             i = self._joint_index
             torque = loop.on_state(stamp, msg.position[i], msg.velocity[i])
-            if torque is not None:
-                self._guide_msg.effort[0] = torque
-                self._guide.publish(self._guide_msg)
             if loop.done:
                 self._cond.notify_all()
+            if torque is None:
+                return
+            if loop.last_period == 0:
+                self._paced_from = time.perf_counter()
+            deadline = self._paced_from + loop.last_period / self.max_rate
+        # Paced (absolute deadlines), so that the teach node, which shares the CPU with the sim
+        # and this loop, keeps up with the stream it records.
+        delay = deadline - time.perf_counter()
+        if delay > 0.0:
+            time.sleep(delay)
+        self._guide_msg.effort[0] = torque
+        self._guide.publish(self._guide_msg)
 
     def _on_outcome(self, msg: TrialOutcome) -> None:
         stamp = stamp_ns(msg.header.stamp)
@@ -267,6 +282,10 @@ class Demonstrator(Node):
 
     def _record(self, loop: GuidingLoop, bag: str) -> None:
         """Stop the take; label it with the sim's verdict when the demonstration is whole."""
+        # The teach node takes a stop request before the states still queued for it, and
+        # nothing shows how far it is: it gets ``settle`` (the sim is paused, nothing new
+        # arrives), and the sample count of its reply is checked.
+        time.sleep(self.settle)
         stop = self.call(self._stop, StopDemo.Request())
         self._expect(stop, "stop the take")
         if loop.problem:
