@@ -1,0 +1,160 @@
+"""The shipped demonstration bags (bags/, written by tools/make_bags.py): they read with both
+bag readers, carry their labels, hold what the README promises (one WAM failure of each kind,
+the refined NAO throws labelled by the robot's execution), and the learner fits from them, in
+the library and through the learner node's ~/fit.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from mcap.reader import make_reader
+from mcap_ros2.decoder import DecoderFactory
+
+from lff_learner.dataset import build_dataset
+from lff_learner.demos import load_demonstrations
+from lff_learner.model import fit_model
+from lff_msgs.srv import FitModel
+from lff_sim_bridge.sim import Simulation
+from lff_sim_bridge.task import get_task
+from lff_teach.bags import read_bag, read_demonstration
+from lff_teach.synthetic_skeleton import N_ACTORS, N_REPETITIONS, sparse_throws
+
+BAGS = Path(__file__).resolve().parents[1] / "bags"
+WAM_TASKS = ("flipup", "basket")
+SKELETON_SEED = 0  # tools/make_bags.py
+MAX_SIZE = 8e6     # [bytes] "a few MB"
+FIT = dict(k_range=range(1, 5), n_init=2, random_state=3)
+
+
+def bags_of(task: str) -> list[Path]:
+    return sorted(p.parent for p in (BAGS / task).glob("*/metadata.yaml"))
+
+
+ALL_BAGS = [bag for task in (*WAM_TASKS, "nao_basket") for bag in bags_of(task)]
+
+
+def mcap_messages(bag: Path) -> dict[str, list]:
+    """Every message decoded by mcap + mcap_ros2 (independent of rosbags): topic -> messages."""
+    (path,) = bag.glob("*.mcap")
+    out: dict[str, list] = {}
+    with path.open("rb") as stream:
+        reader = make_reader(stream, decoder_factories=[DecoderFactory()])
+        for _, channel, _, decoded in reader.iter_decoded_messages(log_time_order=True):
+            out.setdefault(channel.topic, []).append(decoded)
+    return out
+
+
+def test_bags_are_shipped_and_stay_small():
+    assert ALL_BAGS, f"no bags under {BAGS}: run tools/make_bags.py"
+    total = sum(p.stat().st_size for p in BAGS.rglob("*") if p.is_file())
+    assert total < MAX_SIZE, f"bags/ holds {total / 1e6:.1f} MB"
+
+
+@pytest.mark.parametrize("bag", ALL_BAGS, ids=lambda p: f"{p.parent.name}/{p.name}")
+def test_every_bag_reads_with_both_readers_and_carries_its_label(bag):
+    task = get_task(bag.parent.name)
+    demo = read_demonstration(bag)
+    ours = read_bag(bag).messages
+    theirs = mcap_messages(bag)
+    assert {t: len(m) for t, m in ours.items() if m} == {t: len(m) for t, m in theirs.items()}
+    for (_, mine), other in zip(ours["/joint_states"], theirs["/joint_states"]):
+        assert list(mine.name) == list(other.name)
+        np.testing.assert_array_equal(mine.position, other.position)
+    (label,) = theirs["/lff/demo_info"]
+    info = demo.info
+    assert info.labelled and label.labelled
+    assert (label.success, label.failure_mode) == (info.success, info.failure_mode)
+    assert (info.task, info.robot, info.joints) == (task.name, task.robot, (task.joint,))
+    assert 0.0 <= info.reward <= 1.0
+    assert info.success == (info.failure_mode == "")
+    assert info.success or info.failure_mode in task.failure_modes
+
+
+@pytest.mark.parametrize("task_name", WAM_TASKS)
+def test_each_wam_task_has_one_kinesthetic_failure_of_each_kind(task_name):
+    task = get_task(task_name)
+    bags = bags_of(task_name)
+    assert sorted(b.name for b in bags) == sorted(task.failure_modes)
+    for bag in bags:
+        demo = read_demonstration(bag)
+        assert (demo.info.success, demo.info.failure_mode) == (False, bag.name)
+        assert demo.info.kind == "kinesthetic" and demo.info.demonstrator.startswith("scripted")
+        # the arm as the sim reports it: every joint, every control period, from the start
+        assert tuple(demo.joint_states.names) == Simulation(task.robot, task).joint_names
+        np.testing.assert_allclose(np.diff(demo.joint_states.stamps), 0.002, atol=1e-9)
+        stamps, positions = demo.select([task.joint])
+        assert positions[0, 0] == pytest.approx(task.start_position, abs=1e-9)
+        moved = positions[-1, 0] - positions[0, 0]
+        assert np.sign(moved) == np.sign(task.end_position - task.start_position)
+        assert abs(moved) > 0.8 * abs(task.end_position - task.start_position)
+
+
+def test_the_nao_throws_are_the_usable_ones_labelled_by_their_execution():
+    task = get_task("nao_basket")
+    bags = bags_of("nao_basket")
+    expected = {f"actor{a + 1:02d}_rep{r + 1}" for a in range(N_ACTORS)
+                for r in range(N_REPETITIONS)} - {
+        f"actor{a + 1:02d}_rep{r + 1}" for a, r in sparse_throws(seed=SKELETON_SEED)}
+    assert {b.name for b in bags} == expected  # 36 less the two too sparse to refine
+    sim = Simulation(task.robot, task)
+    verdicts = []
+    for bag in bags:
+        demo = read_demonstration(bag)
+        assert demo.info.kind == "skeleton" and demo.info.robot == "nao"
+        assert len(demo.skeleton) > 0  # the raw frames are kept
+        stamps, positions = demo.select([task.joint])
+        np.testing.assert_allclose(np.diff(stamps), 1 / 30, atol=1e-6)
+        assert (positions.min(), positions.max()) == pytest.approx(
+            (task.start_position, task.end_position))
+        # execute it again here: positions interpolated at the control period, differenced
+        grid = np.arange(stamps[0], stamps[-1] + sim.control_period, sim.control_period)
+        path = np.interp(np.minimum(grid, stamps[-1]), stamps, positions[:, 0])
+        sim.reset(initial_position=[path[0]])
+        for command in np.diff(path) / sim.control_period:
+            sim.step([command])
+        while sim.outcome() is None:
+            sim.step([0.0])
+        outcome = sim.outcome()
+        assert (outcome.success, outcome.failure_mode) == (demo.info.success,
+                                                           demo.info.failure_mode), bag.name
+        assert math.isclose(outcome.reward, demo.info.reward, rel_tol=0.05), bag.name
+        verdicts.append(outcome.success)
+    assert 0 < sum(verdicts) < len(verdicts)  # some throws get the ball in, most do not
+
+
+@pytest.mark.parametrize("task_name, methods", [("flipup", ("dmm", "balanced", "mean")),
+                                                ("basket", ("dmm", "balanced", "mean")),
+                                                ("nao_basket", ("dmm", "mean"))])
+def test_the_learner_library_fits_each_tasks_bags(task_name, methods):
+    task = get_task(task_name)
+    demos, joints = load_demonstrations(bags_of(task_name))
+    assert joints == (task.joint,)
+    dataset = build_dataset(demos)
+    towards_the_end = np.sign(task.end_position - task.start_position)
+    for method in methods:
+        model = fit_model(dataset, joints, method, **FIT)
+        assert model.n_components >= 1 and model.n_points == len(dataset.X)
+        # just after the start, every learned field moves on towards the task's end
+        state = np.array([task.start_position + 0.1 * (task.end_position - task.start_position)])
+        velocity, info = model.policy(0).velocity(state)
+        assert np.isfinite(velocity).all() and np.sign(velocity[0]) == towards_the_end
+        assert 0.0 <= info.exploration <= 1.0
+
+
+def test_the_learner_node_fits_from_the_shipped_bags(ros, launch, tmp_path):
+    launch.run("lff_learner", "learner", name="learner_shipped", wait_node="learner_shipped",
+               remaps={"__node": "learner_shipped"},
+               params={"k_min": 1, "k_max": 4, "restarts": 2, "seed": 3,
+                       "model_dir": str(tmp_path / "models")})
+    fit = ros.client(FitModel, "/learner_shipped/fit")
+    for task_name, method in (("flipup", "balanced"), ("basket", "dmm")):
+        bags = [str(b) for b in bags_of(task_name)]
+        reply = ros.call(fit, FitModel.Request(bag_paths=bags, method=method, seed=3))
+        assert reply.ok, reply.message
+        status = reply.status
+        assert status.fitted and status.method == method
+        assert list(status.joints) == [get_task(task_name).joint]
+        assert list(status.merged_bags) == bags and status.n_components >= 1
