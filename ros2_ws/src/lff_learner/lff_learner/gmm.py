@@ -102,7 +102,9 @@ class GaussianMixture:
         if not np.allclose(covariances, np.swapaxes(covariances, 1, 2), rtol=1e-10, atol=1e-14):
             raise ValueError("covariances must be symmetric")
         model = cls(k, **params)
-        model._set_parameters(weights / weights.sum(), means, covariances)
+        # As given (they sum to 1 within 1e-8): renormalising would change a loaded model's
+        # answers in the last bits against the model that was saved.
+        model._set_parameters(weights, means, covariances)
         model.converged_, model.n_iter_ = True, 0
         model.log_likelihood_, model.total_weight_, model.n_points_ = 0.0, 0.0, 0
         return model

@@ -33,6 +33,14 @@ from .update import sample_and_merge
 from .validation import RandomState, check_choice, check_random_state
 
 METHODS = ("dmm", "mean", "balanced")
+#: Each method's covariance floor (``reg_covar``, a fraction of each standardised dimension's
+#: variance). The DMM explores around each component by its own spread: with two smooth
+#: demonstrations BIC otherwise picks components that hug one attempt each (0.005-0.05 of the
+#: gap between the attempts), and their donuts have no room to reach the gap; a floor of 0.2
+#: (no component narrower than 0.45 standard deviations) gives the exploration of 000/001
+#: (bench/bench_sessions.py). The mean-based methods follow the components' regression lines,
+#: which a floor only flattens, so they keep the numerical ridge.
+DEFAULT_REG_COVAR = {"dmm": 0.2, "mean": 1e-6, "balanced": 1e-6}
 FILE_FORMAT = "lff_learner.model/1"
 # Hyper-parameters and fit statistics of each mixture kept in the metadata.
 _MIXTURE_PARAMS = ("reg_covar", "tol", "max_iter")
@@ -291,7 +299,7 @@ def _column_names(joints: Sequence[str]) -> list[str]:
 def fit_model(dataset: Dataset, joints: Sequence[str], method: str = "dmm", *,
               k_range: Iterable[int] = range(1, 9), n_init: int = 5,
               random_state: RandomState = None, reward_weighted: bool = False,
-              **policy_options: Any) -> LearnedModel:
+              reg_covar: float | None = None, **policy_options: Any) -> LearnedModel:
     """Fit the model of ``method`` to a dataset: standardise, then select K by BIC.
 
     Parameters
@@ -303,6 +311,10 @@ def fit_model(dataset: Dataset, joints: Sequence[str], method: str = "dmm", *,
     random_state : None, int or Generator; one stream serves every fit
     reward_weighted : weight each point by its demonstration's reward (000 Sect. 4.3); every
         demonstration then needs a reward
+    reg_covar : ridge added to every component's covariance, relative to each dimension's
+        variance (the data are standardised, so a fraction of 1): the narrowest spread a
+        component may claim; kept by the mixtures for their updates. None: the method's
+        :data:`DEFAULT_REG_COVAR`
     **policy_options : fields of :class:`~lff_learner.policy.PolicyOptions` (lambda_max,
         exploration_norm, optimizer, first_step, multiway, start_check, alpha, ...)
 
@@ -319,6 +331,8 @@ def fit_model(dataset: Dataset, joints: Sequence[str], method: str = "dmm", *,
     if len(joints) != dataset.n_dims or len(set(joints)) != len(joints):
         raise ValueError(f"joints must be {dataset.n_dims} distinct names, got {list(joints)}")
     check_choice(method, "method", METHODS)
+    if reg_covar is None:
+        reg_covar = DEFAULT_REG_COVAR[method]
     options = PolicyOptions.from_dict(policy_options)
     weights = dataset.weights
     if reward_weighted:
@@ -341,7 +355,8 @@ def fit_model(dataset: Dataset, joints: Sequence[str], method: str = "dmm", *,
     mixtures, tables = [], []
     jacobian = scaler.log_jacobian()
     for mask in masks:
-        mixture, table = select_by_bic(Z[mask], weights[mask], k_range, n_init, rng)
+        mixture, table = select_by_bic(Z[mask], weights[mask], k_range, n_init, rng,
+                                       reg_covar=reg_covar)
         mixtures.append(mixture)
         # The same constant shift as LearnedModel.log_likelihood, so the table matches ``bic``.
         tables.append({k: b - 2.0 * mixture.total_weight_ * jacobian for k, b in table.items()})

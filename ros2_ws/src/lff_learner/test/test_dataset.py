@@ -79,7 +79,9 @@ def test_dataset_carries_weights_labels_rewards_and_timing():
 def test_a_rollout_from_the_demonstrations_rest_start_moves_only_with_rest_trimmed(rest_speed,
                                                                                   moves):
     dataset = build_dataset(demos_at_rest(), rest_speed=rest_speed)
-    model = fit_model(dataset, ["joint"], "dmm", k_range=range(2, 7), n_init=2, random_state=0)
+    # the plain mixture: with a covariance floor the field is smooth enough to leave rest anyway
+    model = fit_model(dataset, ["joint"], "dmm", k_range=range(2, 7), n_init=2, random_state=0,
+                      reg_covar=1e-6)
     run = rollout(model.policy(0), dataset.start_positions[0], model.dt,
                   max_duration=model.max_rollout_duration, min_speed=0.02)
     travelled = run.positions[-1, 0] - dataset.start_positions[0, 0]

@@ -37,7 +37,9 @@ def dataset():
 
 @pytest.fixture(scope="module")
 def dmm(dataset):
-    return fit_model(dataset, ["wam/j1"], "dmm", k_range=K_RANGE, n_init=2, random_state=0)
+    # the plain mixture (no covariance floor): these tests are about EM and the update
+    return fit_model(dataset, ["wam/j1"], "dmm", k_range=K_RANGE, n_init=2, random_state=0,
+                     reg_covar=1e-6)
 
 
 def test_fit_gives_a_model_of_each_method(dataset):
@@ -212,3 +214,14 @@ def test_a_joint_that_never_moves_is_named():
                            name=d.name) for d in moving]
     with pytest.raises(ValueError, match="position of j2"):
         fit_model(build_dataset(still), ["j1", "j2"], "dmm", k_range=K_RANGE, n_init=1)
+
+
+def test_each_method_gets_its_covariance_floor_unless_one_is_given(dataset, tmp_path):
+    from lff_learner.model import DEFAULT_REG_COVAR
+    for method in ("dmm", "mean"):
+        model = fit_model(dataset, ["j"], method, k_range=K_RANGE, n_init=1, random_state=0)
+        assert {m.reg_covar for m in model.mixtures} == {DEFAULT_REG_COVAR[method]}
+    given = fit_model(dataset, ["j"], "dmm", k_range=K_RANGE, n_init=1, random_state=0,
+                      reg_covar=0.05)
+    given.update(motion(1.2, 12)[1][:, None], 0.002, random_state=0).save(tmp_path / "m.npz")
+    assert LearnedModel.load(tmp_path / "m.npz").mixtures[0].reg_covar == 0.05
