@@ -2,7 +2,9 @@
 
 The glue between the bag store (lff_teach.bags) and the learning library: the label, failure mode
 and reward come from the bag's /lff/demo_info message, the positions of the requested joints
-from its /joint_states. ROS-free.
+from its /joint_states. A trial bag's motion ends with its verdict: joint states stamped after
+its /lff/trial_outcome (the sim time the task decided) are left out, so a trial learns the same
+from a bag recorded over DDS as from the same trial run in-process. ROS-free.
 """
 from __future__ import annotations
 
@@ -10,7 +12,7 @@ from os import PathLike
 from pathlib import Path
 from typing import Sequence
 
-from lff_teach.bags import BagError, read_demonstration
+from lff_teach.bags import TRIAL_OUTCOME_TOPIC, BagError, read_demonstration, trial_outcome_data
 
 from .dataset import Demonstration
 
@@ -43,6 +45,12 @@ def load_demonstration(path: str | PathLike[str], joints: Sequence[str] | None =
         if not joints:
             raise BagError(bag.path, "DemoInfo names no joints and none were requested")
     stamps, positions = bag.select(joints)
+    verdicts = bag.other.get(TRIAL_OUTCOME_TOPIC)
+    if verdicts:
+        decided = trial_outcome_data(verdicts[-1][1]).stamp
+        if decided > 0.0:
+            keep = stamps <= decided + 1e-9
+            stamps, positions = stamps[keep], positions[keep]
     demo = Demonstration(positions=positions, stamps=stamps, success=bag.info.success,
                          failure_mode=bag.info.failure_mode, reward=bag.info.reward,
                          name=str(bag.path))
