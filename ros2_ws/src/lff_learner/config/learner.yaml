@@ -10,6 +10,7 @@ learner:
     k_min: 1
     k_max: 8
     restarts: 5
+    reg_covar: 0.0               # covariance floor (fraction of each standardised variance); 0: dmm 0.2, mean/balanced 1e-6
     seed: 0
     lambda_max: 3.0              # maximum donut width [conditional standard deviations]
     exploration_norm: max_eig    # max_eig | frobenius | trace
@@ -23,3 +24,5 @@ learner:
     reward_weighted: false
     model_dir: ~/.ros/lff_learner/models
     stream: true
+    min_speed: 0.05              # [rad/s] a trial's stream ends once the command stays slower ...
+    settle_time: 0.2             # [s] ... for this long, or at 1.5 x the longest demonstration

@@ -1,5 +1,5 @@
 # What the learner streamed during one trial, published on /learner/trial_summary (reliable,
-# transient local) when the trial stops.
+# transient local) when the stream ends: by its end rule, or at ~/stop_trial.
 
 std_msgs/Header header     # stamp: when the trial stopped
 uint32 commands            # velocity commands published (one per joint state received)
@@ -9,3 +9,4 @@ float64 max_exploration    # largest exploration eps
 float64 mean_iterations    # mean optimiser iterations per command
 float64 peak_speed         # largest commanded speed (norm of the velocity, rad/s)
 uint32 skipped_states      # joint states without every one of `joints` (no command sent)
+string stop_reason         # why the stream ended: the end rule (speed near zero, 1.5 x the longest demonstration) or ~/stop_trial

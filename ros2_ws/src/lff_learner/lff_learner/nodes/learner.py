@@ -6,8 +6,10 @@
 - ``~/query_velocity`` (lff_msgs/QueryVelocity): one velocity for one state.
 - ``~/start_trial`` / ``~/stop_trial`` (std_srvs/Trigger): while a trial is active and ``stream``
   is true, every JointState on ``state_topic`` yields one Float64MultiArray on ``command_topic``
-  in ``joints`` order, warm-started from the previous step. Stopping publishes one zero command
-  and a ``~/trial_summary`` (lff_msgs/TrialSummary).
+  in ``joints`` order, warm-started from the previous step, until the end rule fires (the
+  commanded speed stays near zero, or 1.5 x the longest demonstration passes, in the states'
+  time: deterministic in a lockstep sim) or ``~/stop_trial``. The stream's end publishes one
+  zero command and a ``~/trial_summary`` (lff_msgs/TrialSummary) with the reason.
 - ``~/update`` (lff_msgs/UpdateModel): sample-and-merge with a trial bag or an inline trajectory.
 - ``~/status`` (lff_msgs/ModelStatus, reliable, transient local): after every change.
 
@@ -49,6 +51,7 @@ from lff_learner.dataset import build_dataset
 from lff_learner.demos import load_demonstration, load_demonstrations
 from lff_learner.model import METHODS, LearnedModel, fit_model
 from lff_learner.policy import PolicyOptions
+from lff_learner.session import TrialEndDetector, TrialEndRule
 
 STATUS_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -65,6 +68,10 @@ PARAMETERS: dict[str, tuple[Any, str]] = {
     "k_min": (1, "smallest number of Gaussian components tried by BIC"),
     "k_max": (8, "largest number of Gaussian components tried by BIC"),
     "restarts": (5, "K-means/EM restarts per K"),
+    "reg_covar": (0.0, "covariance floor of every component, a fraction of each standardised "
+                       "dimension's variance; 0: the method's default (dmm 0.2, so that the "
+                       "donuts have room to explore; mean and balanced 1e-6), see "
+                       "lff_learner.model.DEFAULT_REG_COVAR"),
     "seed": (0, "seed of fits, updates and the DMM's random first steps"),
     "lambda_max": (3.0, "maximum donut width lambda* [conditional standard deviations]"),
     "exploration_norm": ("max_eig", "norm of the conditional variance behind the exploration "
@@ -87,10 +94,14 @@ PARAMETERS: dict[str, tuple[Any, str]] = {
                   "checkpoint directory: every fit and update is saved here; the newest is "
                   "resumed at start-up"),
     "stream": (True, "publish one command per joint state while a trial is active"),
+    "min_speed": (0.05, "a trial's stream ends once the commanded speed stays below this "
+                        "(after having been faster than twice this) [rad/s]"),
+    "settle_time": (0.2, "... for this long [s]; the stream also ends 1.5 x the longest "
+                         "demonstration after its first command (001)"),
 }
 
 _SKIP_LOG_PERIOD = 2.0  # [s] between warnings about joint states that lack a joint
-_PURPOSES = {"query": 1, "update": 2, "trial": 3}
+PURPOSES = {"query": 1, "update": 2, "trial": 3}
 
 
 class LearnerNode(Node):
@@ -102,6 +113,7 @@ class LearnerNode(Node):
         self._store = CheckpointStore(self._param("model_dir"))
         self._model: LearnedModel | None = None
         self._checkpoint = ""
+        self._trials_on_model = 0
         # streaming state
         self._trial_active = False
         self._trial_policy = None
@@ -109,6 +121,8 @@ class LearnerNode(Node):
         self._last_stamp: tuple[int, int] | None = None
         self._index_cache: dict[tuple[str, ...], np.ndarray | None] = {}
         self._stats = _TrialStats()
+        self._end_rule: TrialEndDetector | None = None
+        self._summary: TrialSummary | None = None
         self._last_skip_log = -math.inf
         # one policy for ~/query_velocity, warm-started from its own previous answer
         self._query_policy = None
@@ -148,6 +162,9 @@ class LearnerNode(Node):
                             f"{k_max}")
         if self._param("restarts") < 1:
             problems.append(f"restarts must be >= 1, got {self._param('restarts')}")
+        if not 0.0 <= self._param("reg_covar") < 1.0:
+            problems.append(f"reg_covar must be in [0, 1) (0: the method's default), got "
+                            f"{self._param('reg_covar')}")
         try:
             self._policy_options()
         except ValueError as exc:
@@ -200,16 +217,18 @@ class LearnerNode(Node):
     def _install(self, model: LearnedModel, checkpoint: str) -> None:
         self._model = model
         self._checkpoint = checkpoint
+        self._trials_on_model = 0
         self._query_policy = model.policy(self._rng_seed("query"))
         self._query_previous = None
 
     def _rng_seed(self, purpose: str) -> int:
-        """A seed from the `seed` parameter, the purpose and the model's update count: a resumed
-        or rebuilt learner continues the same random streams, and a trial that is run again
-        after a lost attempt (no update in between) repeats it exactly."""
+        """A seed from the `seed` parameter, the purpose, the model's update count and the
+        trials started on this model: a resumed or rebuilt learner continues the same random
+        streams (a trial run again after a lost attempt repeats it exactly), and a trial that
+        could not be merged is followed by a different one."""
         n = self._model.n_updates if self._model is not None else 0
-        sequence = np.random.SeedSequence([self._param("seed"), _PURPOSES[purpose], n])
-        return int(sequence.generate_state(1)[0])
+        return trial_seed(self._param("seed"), PURPOSES[purpose], n,
+                          self._trials_on_model if purpose == "trial" else 0)
 
     def _save(self, model: LearnedModel) -> str:
         return str(self._store.save(model))
@@ -264,7 +283,9 @@ class LearnerNode(Node):
                                     rest_speed=self._param("rest_speed"))
             model = fit_model(dataset, joints, method, k_range=range(k_min, k_max + 1),
                               n_init=restarts, random_state=seed,
-                              reward_weighted=reward_weighted, **self._policy_options())
+                              reward_weighted=reward_weighted,
+                              reg_covar=self._param("reg_covar") or None,
+                              **self._policy_options())
         except (BagError, ValueError) as exc:
             return False, f"fit failed: {exc}"
         try:
@@ -335,9 +356,14 @@ class LearnerNode(Node):
             # None unless streaming: the 500 Hz path then returns at once.
             self._trial_policy = self._model.policy(self._rng_seed("trial")) \
                 if self._param("stream") else None
+            self._trials_on_model += 1
             self._previous = None
             self._last_stamp = None
             self._stats = _TrialStats()
+            self._end_rule = TrialEndDetector(TrialEndRule(
+                max_duration=self._model.max_rollout_duration,
+                min_speed=self._param("min_speed"), settle_time=self._param("settle_time")))
+            self._summary = None
             self._trial_active = True
             response.success = True
             response.message = (f"trial started: streaming {self._model.method} velocities for "
@@ -352,19 +378,24 @@ class LearnerNode(Node):
             response.success, response.message = False, "no trial is active"
             return response
         self._trial_active = False
-        self._trial_policy = None
-        # Leave the robot still: the last command a controller holds is zero.
-        self._command.data = array("d", bytes(8 * self._model.n_dims))
-        self._command_pub.publish(self._command)
-        summary = self._stats.message(self.get_clock().now().to_msg())
-        self._summary_pub.publish(summary)
+        summary = self._summary or self._end_stream("stopped by ~/stop_trial")
         response.success = True
         response.message = (f"trial stopped after {summary.commands} commands over "
-                            f"{summary.duration:.3f} s; mean exploration "
+                            f"{summary.duration:.3f} s ({summary.stop_reason}); mean exploration "
                             f"{summary.mean_exploration:.3f}, peak speed "
                             f"{summary.peak_speed:.3f} rad/s")
         self.get_logger().info(response.message)
         return response
+
+    def _end_stream(self, reason: str) -> TrialSummary:
+        """Stop streaming, leave the robot still and say what the trial's stream did."""
+        self._trial_policy = None
+        # The last command a controller holds is zero.
+        self._command.data = array("d", bytes(8 * self._model.n_dims))
+        self._command_pub.publish(self._command)
+        self._summary = self._stats.message(self.get_clock().now().to_msg(), reason)
+        self._summary_pub.publish(self._summary)
+        return self._summary
 
     def _joint_index(self, names: tuple[str, ...]) -> np.ndarray | None:
         """Indices of `joints` in a JointState's names (cached per name list), None when one is
@@ -409,6 +440,12 @@ class LearnerNode(Node):
         self._command.data = command
         self._command_pub.publish(self._command)
         self._stats.add(msg.header.stamp, velocity, info)
+        speed = math.sqrt(float(velocity @ velocity))
+        reason = self._end_rule.update(msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec,
+                                       speed)
+        if reason is not None:
+            self._end_stream(reason)
+            self.get_logger().info(f"trial stream ended: {reason}")
 
     # -- ~/update ----------------------------------------------------------------------------
 
@@ -464,6 +501,13 @@ class LearnerNode(Node):
                       f"{checkpoint}")
 
 
+def trial_seed(seed: int, purpose: int, n_updates: int, trials_on_model: int = 0) -> int:
+    """The learner's random streams: one per (seed, purpose, model version, trial on it); the
+    in-process session benchmark uses the same, so its sessions are the node's."""
+    sequence = np.random.SeedSequence([seed, purpose, n_updates, trials_on_model])
+    return int(sequence.generate_state(1)[0])
+
+
 class _TrialStats:
     """Running summary of one trial's stream."""
 
@@ -484,9 +528,10 @@ class _TrialStats:
         self._iter_sum += info.iterations
         self._peak = max(self._peak, float(np.sqrt(velocity @ velocity)))
 
-    def message(self, stamp: Any) -> TrialSummary:
+    def message(self, stamp: Any, stop_reason: str) -> TrialSummary:
         n = max(self.commands, 1)
         summary = TrialSummary(commands=self.commands, skipped_states=self.skipped,
+                               stop_reason=stop_reason,
                                duration=(self._last - self._first) if self._first is not None
                                else 0.0,
                                mean_exploration=self._eps_sum / n, max_exploration=self._eps_max,
