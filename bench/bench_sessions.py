@@ -36,12 +36,6 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 PAPER = {("flipup", False): "4.2 (10 sets)", ("basket", False): "6.7 (3 sets)",
          ("flipup", True): "4.30 +- 0.48", ("basket", True): "7.67 +- 0.58"}
-_PURPOSE_TRIAL, _PURPOSE_UPDATE = 3, 2  # the learner node's seed streams
-
-
-def seeded(seed: int, purpose: int, n_updates: int) -> int:
-    """The learner node's per-trial and per-update seeds (nodes/learner.py)."""
-    return int(np.random.SeedSequence([seed, purpose, n_updates]).generate_state(1)[0])
 
 
 def session(task_name: str, method: str, reward: bool, seed: int, max_trials: int,
@@ -53,7 +47,7 @@ def session(task_name: str, method: str, reward: bool, seed: int, max_trials: in
     from lff_sim_bridge.sim import Simulation
     from lff_sim_bridge.task import get_task
 
-    from lff_learner.nodes.learner import PARAMETERS
+    from lff_learner.nodes.learner import PARAMETERS, PURPOSES, trial_seed
 
     # The learner node's defaults, so in-process sessions are the node's sessions.
     p = {name: default for name, (default, _) in PARAMETERS.items()}
@@ -62,26 +56,32 @@ def session(task_name: str, method: str, reward: bool, seed: int, max_trials: in
     demos, joints = load_demonstrations(bags)
     dataset = build_dataset(demos, smoothing=p["smoothing"], rest_speed=p["rest_speed"])
     model = fit_model(dataset, joints, method, k_range=range(p["k_min"], p["k_max"] + 1),
-                      n_init=p["restarts"], random_state=seed, reward_weighted=reward, **options)
+                      n_init=p["restarts"], random_state=seed, reward_weighted=reward,
+                      reg_covar=p["reg_covar"] or None, **options)
     task = get_task(task_name)
     sim = Simulation(task.robot, task, seed=seed)
     columns = [sim.joint_names.index(j) for j in joints]
-    trials = []
+    trials, trials_on_model = [], 0
     for trial_id in range(1, max_trials + 1):
         sim.reset(seed=seed * 1000 + trial_id)
-        policy = model.policy(seeded(seed, _PURPOSE_TRIAL, model.n_updates))
-        detector = TrialEndDetector(TrialEndRule(model.max_rollout_duration))
+        policy = model.policy(trial_seed(seed, PURPOSES["trial"], model.n_updates,
+                                         trials_on_model))
+        trials_on_model += 1
+        detector = TrialEndDetector(TrialEndRule(model.max_rollout_duration, p["min_speed"],
+                                                 p["settle_time"]))
         state = sim.joint_state()
         positions, stamps, exploration = [state.position[columns]], [state.time], []
         previous, hold = None, np.zeros(len(joints))
         while sim.outcome() is None:
+            # the learner node's stream: a command per state, the end rule on the state's time
+            t = state.time
             velocity, info = policy.velocity(state.position[columns], previous)
             previous = velocity
             exploration.append(info.exploration)
             state = sim.step(velocity)
             positions.append(state.position[columns])
             stamps.append(state.time)
-            if detector.update(state.time, float(np.linalg.norm(velocity))):
+            if detector.update(t, float(np.linalg.norm(velocity))):
                 break
         while sim.outcome() is None:  # the world goes on, the joint holds
             state = sim.step(hold)
@@ -93,10 +93,15 @@ def session(task_name: str, method: str, reward: bool, seed: int, max_trials: in
                        "exploration": float(np.mean(exploration))})
         if outcome.success:
             break
-        model = model.update(np.array(positions), np.array(stamps), success=False,
-                             failure_mode=outcome.failure_mode,
-                             reward=update_reward(outcome.reward) if reward else math.nan,
-                             random_state=seeded(seed, _PURPOSE_UPDATE, model.n_updates))
+        try:
+            model = model.update(np.array(positions), np.array(stamps), success=False,
+                                 failure_mode=outcome.failure_mode,
+                                 reward=update_reward(outcome.reward) if reward else math.nan,
+                                 random_state=trial_seed(seed, PURPOSES["update"],
+                                                         model.n_updates))
+            trials_on_model = 0
+        except ValueError:  # the trial manager skips a trial the learner refuses to merge
+            pass
     first = next((t["trial"] for t in trials if t["success"]), None)
     return {"task": task_name, "method": method, "reward": reward, "seed": seed,
             "first_success": first, "trials": trials}

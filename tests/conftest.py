@@ -187,30 +187,7 @@ def pytest_runtest_makereport(item, call):
 
 
 @pytest.fixture(scope="session")
-def flipup_demo_bags(tmp_path_factory):
-    """Two failed FlipUp demonstrations (too little, too much momentum) as bags."""
-    import numpy as np
-    from lff_sim_bridge.sim import Simulation
-    from lff_sim_bridge.task import get_task
-    from lff_sim_bridge.tasks.scripted import minimum_jerk
-    from lff_teach.bags import DemoInfoData, JointStates, write_demonstration
-
-    root = tmp_path_factory.mktemp("flipup_demos")
-    task = get_task("flipup")
-    sim = Simulation(task.robot, task, seed=0)
-    bags = []
-    for kind, scale in ((task.failure_modes[0], 1.05), (task.failure_modes[1], 0.97)):
-        attempt = task.attempt(task.attempt_peaks[kind] * scale)
-        q0 = sim.reset(seed=1)[0]
-        commands = np.concatenate([np.zeros(100), minimum_jerk(
-            q0, attempt.end_position, attempt.duration, sim.control_period), np.zeros(300)])
-        samples = [sim.joint_state()] + [sim.step((c,)) for c in commands]
-        outcome = sim.outcome()
-        assert outcome is not None and outcome.failure_mode == kind
-        info = DemoInfoData(task="flipup", robot="wam", joints=tuple(task.controlled_joints),
-                            labelled=True, failure_mode=kind, reward=outcome.reward,
-                            demonstrator="scripted", kind="kinesthetic")
-        states = JointStates(list(samples[0].names), np.array([s.time for s in samples]),
-                             np.array([s.position for s in samples]))
-        bags.append(str(write_demonstration(root / kind, states, info)))
-    return bags
+def flipup_demo_bags():
+    """The two shipped failed FlipUp demonstrations (too little, too much momentum)."""
+    root = Path(__file__).resolve().parent.parent / "bags" / "flipup"
+    return [str(root / kind) for kind in ("too_little", "too_much")]

@@ -71,7 +71,8 @@ def test_mean_baseline_keeps_failing(ros, launch, tmp_path, flipup_demo_bags):
 
 def test_human_labels_drive_the_session(ros, launch, tmp_path, flipup_demo_bags):
     start_nodes(launch, tmp_path / "s")
-    pending = ros.subscribe(TrialOutcome, "/trial_manager/pending_label", STATUS_QOS)
+    pending = ros.subscribe(TrialOutcome, "/trial_manager/pending_label", STATUS_QOS,
+                            wait_for_publishers=1)
     labels = ros.client(LabelTrial, "/trial_manager/label_trial")
     session = Session(ros)
     # nothing waits for a label yet
@@ -106,32 +107,37 @@ def test_human_labels_drive_the_session(ros, launch, tmp_path, flipup_demo_bags)
 def test_learner_killed_mid_session_resumes_without_losing_a_trial(ros, launch, tmp_path,
                                                                    flipup_demo_bags):
     start_nodes(launch, tmp_path / "s", method="mean")
-    outcomes = ros.subscribe(TrialOutcome, "/trial_manager/trial_outcome")
+    outcomes = ros.subscribe(TrialOutcome, "/trial_manager/trial_outcome",
+                             wait_for_publishers=1)
     session = Session(ros)
     assert session.send(**goal(flipup_demo_bags, tmp_path / "s", method="mean",
-                               max_trials=4)).accepted
+                               max_trials=6)).accepted
     outcomes.wait_for(2, timeout=120)
     learner = next(p for p in launch.processes if p.name == "learner")
     learner.signal_group(signal.SIGKILL)
     learner.popen.wait(10)
+    ros.wait_until(lambda: "/learner" not in ros.node_names(), 30, "the learner to vanish")
     launch.run("lff_learner", "learner", name="learner_again", wait_node="learner",
                params={"method": "mean", "seed": 1,
                        "model_dir": str(SessionDirectory(tmp_path / "s").model_dir)})
     result = session.result()
-    assert result.trials == 4, result.message
+    assert result.trials == 6, result.message
     records = SessionDirectory(tmp_path / "s").completed()
-    assert [r.trial_id for r in records] == [1, 2, 3, 4]
-    assert [read_trial(b).trial_id for b in result.bag_paths] == [1, 2, 3, 4]
+    assert [r.trial_id for r in records] == [1, 2, 3, 4, 5, 6]
+    assert [read_trial(b).trial_id for b in result.bag_paths] == [1, 2, 3, 4, 5, 6]
     restarted = launch.processes[-1].log_text()
     assert "resumed" in restarted
     manager = next(p for p in launch.processes if p.name == "trial_manager").log_text()
-    # the model holds every failed trial once: demos + 4 merged trials
-    assert "update 4;" in restarted and "update 5;" not in restarted + manager
+    # the manager says what it lost
+    assert any(s in manager for s in ("went away", "no reply", "not available")), manager
+    # the model holds every failed trial exactly once: 6 updates, never a 7th
+    assert "update 6;" in restarted and "update 7;" not in restarted + manager
 
 
 def test_restarted_manager_continues_the_session(ros, launch, tmp_path, flipup_demo_bags):
     start_nodes(launch, tmp_path / "s", method="mean")
-    outcomes = ros.subscribe(TrialOutcome, "/trial_manager/trial_outcome")
+    outcomes = ros.subscribe(TrialOutcome, "/trial_manager/trial_outcome",
+                             wait_for_publishers=1)
     session = Session(ros)
     assert session.send(**goal(flipup_demo_bags, tmp_path / "s", method="mean",
                                max_trials=3)).accepted
@@ -139,6 +145,8 @@ def test_restarted_manager_continues_the_session(ros, launch, tmp_path, flipup_d
     manager = next(p for p in launch.processes if p.name == "trial_manager")
     manager.signal_group(signal.SIGKILL)
     manager.popen.wait(10)
+    ros.wait_until(lambda: "/trial_manager" not in ros.node_names(), 30,
+                   "the trial manager to vanish")
     done_before = len(SessionDirectory(tmp_path / "s").completed())
     assert done_before >= 1
     launch.run("lff_learner", "trial_manager", name="trial_manager_again",
@@ -158,11 +166,13 @@ def test_restarted_manager_continues_the_session(ros, launch, tmp_path, flipup_d
     assert not refused.success and "holds another session" in refused.message
 
 
-@pytest.mark.slow
-def test_auto_labelled_dmm_session_reaches_success(ros, launch, tmp_path, flipup_demo_bags):
-    start_nodes(launch, tmp_path / "s", method="dmm", seed=1)
+# seeds that bench/bench_sessions.py shows succeeding in process; the DDS session must match
+@pytest.mark.parametrize("seed", [1, 5])
+def test_auto_labelled_dmm_session_reaches_success(ros, launch, tmp_path, flipup_demo_bags, seed):
+    start_nodes(launch, tmp_path / "s", method="dmm", seed=seed)
     session = Session(ros)
-    assert session.send(**goal(flipup_demo_bags, tmp_path / "s", max_trials=20)).accepted
+    assert session.send(**dict(goal(flipup_demo_bags, tmp_path / "s", max_trials=20),
+                               seed=seed)).accepted
     result = session.result(timeout=600)
     assert result.success, result.message
     assert (tmp_path / "s" / "session.png").is_file()

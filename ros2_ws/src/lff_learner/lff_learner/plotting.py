@@ -48,6 +48,7 @@ def plot_session(demo_bags: Sequence[str | PathLike[str]], trials: Sequence[Tria
     n = len(joints)
     fig, axes = plt.subplots(1, n, figsize=(6.4 * min(n, 3), 4.8), squeeze=False)
     cmap = plt.get_cmap("viridis")
+    failures = sum(not r.success for r in trials)
     for j, ax in enumerate(axes[0]):
         for demo, _ in demos:
             x, v = state_velocity(demo.positions, demo.stamps)
@@ -61,7 +62,7 @@ def plot_session(demo_bags: Sequence[str | PathLike[str]], trials: Sequence[Tria
                         label=f"trial {record.trial_id}: success" if j == 0 else None)
             else:
                 ax.plot(x[:, j], v[:, j], color=cmap(k / max(len(trials) - 1, 1)), lw=1.0,
-                        alpha=0.8, label=(f"trials 1..{len(trials)} (failures, dark to light)"
+                        alpha=0.8, label=(f"{failures} failed trial(s), first dark, last light"
                                           if j == 0 and k == 0 else None))
         ax.set_xlabel(f"{joints[j]} angle [rad]")
         ax.set_ylabel(f"{joints[j]} velocity [rad/s]")

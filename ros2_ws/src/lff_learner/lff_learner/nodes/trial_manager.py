@@ -31,7 +31,6 @@ import time
 from pathlib import Path
 from typing import Any, Callable
 
-import numpy as np
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
@@ -58,8 +57,8 @@ from lff_teach.bags import (DEMO_INFO_TOPIC, DEMO_INFO_TYPE, FLOAT64_MULTI_ARRAY
 
 from lff_learner.model import METHODS
 from lff_learner.nodes.learner import STATUS_QOS
-from lff_learner.session import (LABEL_MODES, SessionDirectory, SessionSettings, TrialEndDetector,
-                                 TrialEndRule, TrialRecord, update_reward)
+from lff_learner.session import (LABEL_MODES, SessionDirectory, SessionSettings, TrialRecord,
+                                 update_reward)
 
 PARAMETERS: dict[str, tuple[Any, str]] = {
     "task": ("flipup", "task of the sessions run from parameters: flipup | basket | nao_basket"),
@@ -81,7 +80,6 @@ PARAMETERS: dict[str, tuple[Any, str]] = {
     "state_topic": ("/joint_states", "joint states recorded into the trial bags"),
     "command_topic": ("/velocity_controller/commands", "commands recorded and watched"),
     "outcome_topic": ("/lff/trial_outcome", "the sim's automatic TrialOutcome"),
-    "min_speed": (0.05, "the commanded speed counts as near zero below this [rad/s]"),
     "outcome_timeout": (30.0, "wall time to wait for the sim's outcome after the stream [s]"),
     "node_timeout": (120.0, "wall time to wait for a learner or sim that went away [s]"),
 }
@@ -104,8 +102,7 @@ class _Io:
         self._m = manager
         self.lock = threading.Lock()
         self.recorder: BagRecorder | None = None
-        self.detector: TrialEndDetector | None = None
-        self.stop_reason: str | None = None
+        self.recorded_until: float | None = None  # stamp of the last state recorded
         self.sim_time = 0.0
         self.outcomes: dict[int, TrialOutcome] = {}
         self.status: ModelStatus | None = None
@@ -120,7 +117,9 @@ class _Io:
                               qos_profile_sensor_data, raw=True)
         n.create_subscription(TrialOutcome, p("outcome_topic"), self._on_outcome, 10)
         learner, sim = p("learner").rstrip("/"), p("sim").rstrip("/")
-        n.create_subscription(ModelStatus, f"{learner}/status", self._on_status, STATUS_QOS)
+        self._status_topic = f"{learner}/status"
+        self._status_sub = n.create_subscription(ModelStatus, self._status_topic,
+                                                 self._on_status, STATUS_QOS)
         n.create_subscription(TrialSummary, f"{learner}/trial_summary", self._on_summary,
                               STATUS_QOS)
         self.fit = n.create_client(FitModel, f"{learner}/fit")
@@ -137,20 +136,15 @@ class _Io:
         t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
         with self.lock:
             self.sim_time = t
-            if self.recorder is not None:
+            # A lockstep sim waiting for its first command publishes its state again.
+            if self.recorder is not None and t != self.recorded_until:
                 self.recorder.write(JOINT_STATES_TOPIC, _ns(t), data)
+                self.recorded_until = t
 
     def _on_command(self, data: bytes) -> None:
-        msg = deserialize_message(data, Float64MultiArray)
         with self.lock:
-            if self.recorder is None:
-                return
-            self.recorder.write(self.command_topic, _ns(self.sim_time), data)
-            if self.detector is not None and self.stop_reason is None:
-                v = np.asarray(msg.data)
-                self.stop_reason = self.detector.update(self.sim_time, float(np.sqrt(v @ v)))
-                if self.stop_reason is not None:
-                    self.wake.set()
+            if self.recorder is not None:
+                self.recorder.write(self.command_topic, _ns(self.sim_time), data)
 
     def _on_outcome(self, msg: TrialOutcome) -> None:
         with self.lock:
@@ -162,6 +156,15 @@ class _Io:
 
     def _on_summary(self, msg: TrialSummary) -> None:
         self.summary = msg
+        self.wake.set()
+
+    def refresh_status(self) -> None:
+        """Subscribe to the learner's status afresh: transient local hands a new subscription
+        the current status, e.g. that of a learner that restarted and resumed."""
+        self.status = None
+        self.node.destroy_subscription(self._status_sub)
+        self._status_sub = self.node.create_subscription(ModelStatus, self._status_topic,
+                                                         self._on_status, STATUS_QOS)
 
     def alive(self, name: str) -> bool:
         return name in {f"{ns.rstrip('/')}/{node}" for node, ns in
@@ -187,6 +190,8 @@ class TrialManager(Node):
         self._label: LabelTrial.Request | None = None
         self._label_event = threading.Event()
         self._cancel: Callable[[], bool] = lambda: False
+        # trials the learner refused to merge (one that never moved, say): recorded, skipped
+        self._unmergeable: set[str] = set()
         ActionServer(self, RunSession, "~/run_session", execute_callback=self._execute,
                      goal_callback=self._on_goal, cancel_callback=lambda _g: CancelResponse.ACCEPT,
                      callback_group=group)
@@ -321,11 +326,12 @@ class TrialManager(Node):
         while not any(r.success for r in records) and trial_id <= max_trials:
             if self._cancel():
                 break
-            self._sync_learner(settings, records)
             try:
+                self._sync_learner(settings, records)
                 record, exploration = self._trial(trial_id, settings, directory, records)
             except TrialLost as exc:
-                log.warning(f"trial {trial_id} lost: {exc}; it is discarded and runs again")
+                log.warning(f"{exc}: trial {trial_id} is discarded if it had started, and runs "
+                            "(again) once the nodes are back")
                 self._wait_for_nodes()
                 continue
             records.append(record)
@@ -336,7 +342,11 @@ class TrialManager(Node):
             feedback(fb)
             trial_id += 1
         if not any(r.success for r in records) and records and not self._cancel():
-            self._sync_learner(settings, records)  # the last failure is merged too
+            try:
+                self._sync_learner(settings, records)  # the last failure is merged too
+            except TrialLost as exc:
+                log.warning(f"the last trial is not merged yet ({exc}); a resumed session "
+                            "merges it")
         self._plot(settings, directory, records)
         first = next((r.trial_id for r in records if r.success), 0)
         result.success = first > 0
@@ -358,7 +368,8 @@ class TrialManager(Node):
         its current model when it holds a prefix of that, else by a fit and the updates."""
         io = self.io
         status = self._learner_status()
-        wanted = list(settings.demo_bags) + [r.bag_path for r in records if not r.success]
+        wanted = list(settings.demo_bags) + [r.bag_path for r in records if not r.success
+                                             and r.bag_path not in self._unmergeable]
         have = list(status.merged_bags) if status is not None and status.fitted else []
         n_demos = len(settings.demo_bags)
         if not (status is not None and status.fitted and status.method == settings.method
@@ -366,22 +377,25 @@ class TrialManager(Node):
                 and status.reward_weighted == settings.reward_mode):
             reply = self._call(io.fit, FitModel.Request(
                 bag_paths=list(settings.demo_bags), method=settings.method, seed=settings.seed,
-                reward_weighted=settings.reward_mode))
+                reward_weighted=settings.reward_mode), timeout=300.0)
             if not reply.ok:
                 raise SessionError(reply.message)
             self.get_logger().info(reply.message)
             io.status = reply.status
             have = list(reply.status.merged_bags)
-        todo = [r for r in records if not r.success][len(have) - n_demos:]
+        todo = [r for r in records if not r.success and r.bag_path not in self._unmergeable
+                ][len(have) - n_demos:]
         for record in todo:
             reply = self._call(io.update, UpdateModel.Request(
                 bag_path=record.bag_path, success=record.success,
                 failure_mode=record.failure_mode,
                 reward=update_reward(record.reward) if settings.reward_mode else math.nan,
                 weight=record.weight))
-            if not reply.ok:
-                raise SessionError(f"update with trial {record.trial_id} failed: "
-                                   f"{reply.message}")
+            if not reply.ok:  # the learner keeps its model; the trial stays recorded
+                self._unmergeable.add(record.bag_path)
+                self.get_logger().warning(f"trial {record.trial_id} is not merged: "
+                                          f"{reply.message}")
+                continue
             self.get_logger().info(reply.message)
             io.status = reply.status
 
@@ -399,11 +413,8 @@ class TrialManager(Node):
         status = self._learner_status()
         if status is None or not status.fitted:
             raise TrialLost("the learner has no model")
-        rule = TrialEndRule(max_duration=status.max_trial_duration,
-                            min_speed=self.param("min_speed"))
         reset = self._call(io.reset, ResetSim.Request(
-            task=settings.task, seed=settings.seed * 1000 + trial_id, trial_id=trial_id),
-            lost_ok=True)
+            task=settings.task, seed=settings.seed * 1000 + trial_id, trial_id=trial_id))
         if not reset.ok:
             raise SessionError(f"the sim refused the reset: {reset.message}")
         bag = directory.trial_bag(trial_id)
@@ -414,11 +425,12 @@ class TrialManager(Node):
         recorder.add_topic(DEMO_INFO_TOPIC, DEMO_INFO_TYPE, qos=QOS_LATCHED)
         recorder.add_topic(TRIAL_OUTCOME_TOPIC, TRIAL_OUTCOME_TYPE, qos=QOS_LATCHED)
         try:
-            outcome, summary, reason = self._stream(trial_id, rule, recorder)
+            outcome, summary, reason = self._stream(trial_id, status.max_trial_duration,
+                                                    recorder)
             label = self._label_trial(trial_id, outcome, settings)
         except BaseException:
             with io.lock:
-                io.recorder, io.detector = None, None
+                io.recorder = None
             recorder.abort()
             raise
         success, grade, reward, note, source = label
@@ -433,7 +445,10 @@ class TrialManager(Node):
         final = TrialOutcomeData(trial_id=trial_id, task=settings.task, robot=robot,
                                  success=success, label_source=source, reward=reward,
                                  grade=grade, duration=duration, bag_path=str(bag), note=note,
-                                 failure_mode=info.failure_mode)
+                                 failure_mode=info.failure_mode,
+                                 # the sim time of the verdict: what the trial's motion is
+                                 # up to (lff_learner.demos reads no state after it)
+                                 stamp=_seconds(outcome.header.stamp))
         end_ns = _ns(io.sim_time)
         recorder.write_message(DEMO_INFO_TOPIC, end_ns, demo_info_message(info))
         recorder.write_message(TRIAL_OUTCOME_TOPIC, end_ns, trial_outcome_message(final))
@@ -448,28 +463,28 @@ class TrialManager(Node):
                  f"stream stopped: {reason}; bag {bag}")
         return record, summary.mean_exploration
 
-    def _stream(self, trial_id: int, rule: TrialEndRule, recorder: BagRecorder
+    def _stream(self, trial_id: int, max_duration: float, recorder: BagRecorder
                 ) -> tuple[TrialOutcome, TrialSummary, str]:
-        """Stream one trial and wait for its outcome; the recorder stays open."""
+        """Stream one trial and wait for its outcome; the recorder stays open.
+
+        The learner ends its own stream by the end rule (001: the commanded speed near zero,
+        or 1.5 x the longest demonstration), in the states' time, so a lockstep trial is
+        deterministic; the manager stops it early when the task has already decided."""
         io = self.io
         with io.lock:
             io.outcomes.pop(trial_id, None)
-            io.stop_reason = None
-            io.detector = TrialEndDetector(rule)
-            io.recorder = recorder
+            io.recorder, io.recorded_until = recorder, None
         io.summary = None
         io.wake.clear()
-        started = self._call(io.start_trial, Trigger.Request(), lost_ok=True)
+        started = self._call(io.start_trial, Trigger.Request())
         if not started.success:
             raise TrialLost(f"the learner refused to start: {started.message}")
-        # Stream until the task ends the trial or the stop rule fires.
-        limit = time.monotonic() + 60.0 + 20.0 * rule.max_duration
-        self._wait(lambda: trial_id in io.outcomes or io.stop_reason is not None, limit,
+        limit = time.monotonic() + 60.0 + 20.0 * max_duration  # a watchdog, in wall time
+        self._wait(lambda: trial_id in io.outcomes or io.summary is not None, limit,
                    "the trial to end")
-        reason = "the task ended the trial" if trial_id in io.outcomes else io.stop_reason
-        with io.lock:
-            io.detector = None
-        stopped = self._call(io.stop_trial, Trigger.Request(), lost_ok=True)
+        reason = "the task ended the trial" if trial_id in io.outcomes else \
+            io.summary.stop_reason
+        stopped = self._call(io.stop_trial, Trigger.Request())
         if not stopped.success:
             raise TrialLost(f"the learner did not stop: {stopped.message}")
         # The world goes on (a block in flight) until the task monitor decides.
@@ -495,7 +510,6 @@ class TrialManager(Node):
             if now - last_check > 0.5:
                 last_check = now
                 if watch_learner and not io.alive(io.learner_name):
-                    io.status = None  # a restarted learner publishes its resumed status
                     raise TrialLost(f"the learner {io.learner_name} went away")
                 if not io.alive(io.sim_name):
                     raise TrialLost(f"the sim {io.sim_name} went away")
@@ -535,18 +549,26 @@ class TrialManager(Node):
 
     # -- helpers -------------------------------------------------------------------------
 
-    def _call(self, client: Any, request: Any, timeout: float = 120.0, lost_ok: bool = False
-              ) -> Any:
-        """A blocking service call from the session thread (the io executor answers)."""
+    def _call(self, client: Any, request: Any, timeout: float = 30.0) -> Any:
+        """A blocking service call from the session thread (the io executor answers).
+
+        A server that is not there within ``node_timeout``, goes away while the call is in
+        flight (its participant's lease ends) or does not answer in ``timeout`` raises
+        TrialLost: the session waits for the node and runs the trial again.
+        """
         if not client.wait_for_service(timeout_sec=self.param("node_timeout")):
-            message = f"service {client.srv_name} is not available"
-            raise TrialLost(message) if lost_ok else SessionError(message)
+            raise TrialLost(f"service {client.srv_name} is not available")
         done = threading.Event()
         future = client.call_async(request)
         future.add_done_callback(lambda _f: done.set())
-        if not done.wait(timeout) or future.result() is None:
-            client.remove_pending_request(future)
-            raise TrialLost(f"no reply from {client.srv_name} in {timeout:g} s")
+        deadline = time.monotonic() + timeout
+        while not done.wait(_POLL):
+            if time.monotonic() > deadline or not client.service_is_ready():
+                client.remove_pending_request(future)
+                raise TrialLost(f"no reply from {client.srv_name}" +
+                                ("" if client.service_is_ready() else ": the server went away"))
+        if future.result() is None:
+            raise TrialLost(f"no reply from {client.srv_name}")
         return future.result()
 
     def _wait_for_nodes(self) -> None:
@@ -555,6 +577,7 @@ class TrialManager(Node):
             if not client.wait_for_service(timeout_sec=self.param("node_timeout")):
                 raise SessionError(f"{client.srv_name} did not come back in "
                                    f"{self.param('node_timeout'):g} s")
+        io.refresh_status()
         self._learner_status(self.param("node_timeout"))
 
     def _plot(self, settings: SessionSettings, directory: SessionDirectory,
