@@ -5,12 +5,12 @@ import signal
 import threading
 
 import pytest
-from rclpy.action import ActionClient
 
 from lff_msgs.action import RunSession
 from lff_msgs.msg import TrialOutcome
 from lff_msgs.srv import LabelTrial
 from lff_learner.nodes.learner import STATUS_QOS
+from lff_learner.nodes.goals import GoalSender
 from lff_learner.session import SessionDirectory, read_trial
 
 
@@ -27,21 +27,20 @@ class Session:
     """An action client running one RunSession goal, collecting its feedback."""
 
     def __init__(self, ros):
-        self.ros = ros
-        self.client = ActionClient(ros.node, RunSession, "/trial_manager/run_session")
-        assert self.client.wait_for_server(timeout_sec=30)
+        self.sender = GoalSender(ros.node, ros.executor, RunSession, "/trial_manager/run_session")
+        assert self.sender.wait_for_server(timeout_sec=30)
         self.feedback = []
         self.handle = None
 
     def send(self, **goal):
-        sent = self.client.send_goal_async(RunSession.Goal(**goal),
-                                           feedback_callback=lambda m: self.feedback.append(
-                                               m.feedback))
-        self.handle = self._wait(sent, 30)
+        self.handle = self.sender.send(RunSession.Goal(**goal),
+                                       feedback_callback=lambda m: self.feedback.append(
+                                           m.feedback))
+        assert self.handle is not None, "no answer from the trial manager"
         return self.handle
 
     def result(self, timeout=240):
-        return self._wait(self.handle.get_result_async(), timeout).result
+        return self._wait(self.sender.get_result_async(self.handle), timeout).result
 
     @staticmethod
     def _wait(future, timeout):

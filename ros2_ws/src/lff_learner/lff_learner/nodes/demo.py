@@ -22,13 +22,13 @@ from datetime import datetime
 from pathlib import Path
 
 import rclpy
-from rclpy.action import ActionClient
 from rclpy.executors import SingleThreadedExecutor
 
 from lff_msgs.action import RunSession
 from lff_sim_bridge.task import get_task, task_names
 from lff_learner.model import METHODS
 from lff_learner.nodes.label import Labeller, prompt_label
+from lff_learner.nodes.goals import GoalSender
 from lff_learner.processes import ProcessGroup, ros2_run
 from lff_learner.session import LABEL_MODES, SessionDirectory
 
@@ -74,7 +74,7 @@ def main(args: list[str] | None = None) -> None:
     executor = SingleThreadedExecutor()
     executor.add_node(node)
     threading.Thread(target=executor.spin, daemon=True).start()
-    client = ActionClient(node, RunSession, "/trial_manager/run_session")
+    sender = GoalSender(node, executor, RunSession, "/trial_manager/run_session")
     labeller = Labeller(node) if opts.labels == "human" else None
     status = 1
     with ProcessGroup(log_dir=session_dir / "logs") as group:
@@ -87,7 +87,7 @@ def main(args: list[str] | None = None) -> None:
                 "model_dir": str(session.model_dir)}))
             group.start("trial_manager", ros2_run("lff_learner", "trial_manager",
                                                   {"max_trials": opts.max_trials}))
-            status = run_session(opts, client, labeller, group, session)
+            status = run_session(opts, sender, labeller, group, session)
         except KeyboardInterrupt:
             print("\ninterrupted: stopping the session and every node", flush=True)
             status = 130
@@ -98,10 +98,10 @@ def main(args: list[str] | None = None) -> None:
     sys.exit(status)
 
 
-def run_session(opts: argparse.Namespace, client: ActionClient, labeller: Labeller | None,
+def run_session(opts: argparse.Namespace, sender: GoalSender, labeller: Labeller | None,
                 group: ProcessGroup, session: SessionDirectory) -> int:
     deadline = time.monotonic() + 120
-    while not client.wait_for_server(timeout_sec=0.5):
+    while not sender.wait_for_server(timeout_sec=0.5):
         dead = list(group.dead())
         if dead or time.monotonic() > deadline:
             for proc in dead or group.processes:
@@ -126,13 +126,12 @@ def run_session(opts: argparse.Namespace, client: ActionClient, labeller: Labell
         lines.append(line)
         print(line, flush=True)
 
-    sent = client.send_goal_async(goal, feedback_callback=on_feedback)
-    handle = _wait(sent, 30)
+    handle = sender.send(goal, feedback_callback=on_feedback)
     if handle is None or not handle.accepted:
         print("the trial manager refused the session", file=sys.stderr)
         return 2
     print(f"{'trial':>7} {'outcome':<24}{'reward':<13}{'exploration':<17}time", flush=True)
-    result_future = handle.get_result_async()
+    result_future = sender.get_result_async(handle)
     try:
         while not result_future.done():
             if labeller is not None and labeller.arrived.wait(0.1):
@@ -149,7 +148,7 @@ def run_session(opts: argparse.Namespace, client: ActionClient, labeller: Labell
                       f"{session.path / 'logs'}", file=sys.stderr)
                 return 2
     except KeyboardInterrupt:
-        handle.cancel_goal_async()
+        sender.cancel_goal_async(handle)
         _wait(result_future, 30)
         raise
     result = result_future.result().result
