@@ -219,7 +219,8 @@ def main() -> None:
         d1_states, d1_joints = replay_states(flipup, None)
         wam_bags = synthetic_wam_bags(workdir / "wam")
         d7_states, d7_joints = replay_states(wam_bags, WAM_JOINTS)
-        fixed_k = {"k_min": 8, "k_max": 8, "restarts": 3, "method": "dmm"}
+        # auto_stop off: the stream runs the whole measurement, not one trial's length
+        fixed_k = {"k_min": 8, "k_max": 8, "restarts": 3, "method": "dmm", "auto_stop": False}
         cases = [
             ("echo", d1_joints, np.column_stack([np.zeros(len(d1_states)), d1_states]), None),
             ("learner D=1", d1_joints, d1_states,

@@ -155,6 +155,43 @@ def test_streaming_one_command_per_state_in_joint_order(ros, launch, tmp_path, d
     assert not ros.call(srv["stop"], Trigger.Request()).success
 
 
+@pytest.mark.parametrize("auto_stop", [True, False])
+def test_the_stream_ends_itself_at_1_5_x_the_longest_demonstration_unless_told_not_to(
+        ros, launch, tmp_path, demo_bags, auto_stop):
+    srv = start_learner(launch, ros, tmp_path / "models", auto_stop=auto_stop)
+    assert fit(ros, srv, demo_bags).ok
+    commands = ros.subscribe(Float64MultiArray, "/velocity_controller/commands",
+                             qos_profile_sensor_data, wait_for_publishers=1)
+    summaries = ros.subscribe(TrialSummary, "/learner/trial_summary", STATUS_QOS)
+    states = ros.publisher(JointState, "/joint_states", qos_profile_sensor_data,
+                           wait_for_subscribers=1)
+    assert ros.call(srv["start"], Trigger.Request()).success
+    # the cap is 1.5 x the longest demonstration's motion (1.09 s, rest trimmed): 1.64 s of
+    # state stamps; the state at 2 s gets its command and the stream's closing zero
+    expected = (1, 2, 4, 4) if auto_stop else (1, 2, 3, 4)
+    for i, sec in enumerate((0, 1, 2, 3)):
+        msg = JointState(name=JOINTS, position=[0.3 + 0.01 * i, 0.15])
+        msg.header.stamp.sec = sec
+        states.publish(msg)
+        commands.wait_for(expected[i])
+    if auto_stop:
+        summary = summaries.wait_for(1)[-1]
+        assert "1.5 x the longest demonstration" in summary.stop_reason
+        assert summary.commands == 3  # the states at 0, 1 and 2 s; none after the end
+        assert "1.64 s passed" in summary.stop_reason
+        got = commands.messages
+        assert len(got) == 4 and list(got[2].data) != [0.0, 0.0]
+        assert list(got[3].data) == [0.0, 0.0]
+        stop = ros.call(srv["stop"], Trigger.Request())
+        assert stop.success and "1.5 x" in stop.message  # the summary that ended it
+    else:
+        assert len(commands.messages) == 4 and not summaries.messages
+        stop = ros.call(srv["stop"], Trigger.Request())
+        assert stop.success
+        assert summaries.wait_for(1)[-1].commands == 4
+        assert "stop_trial" in summaries.messages[-1].stop_reason
+
+
 def test_update_changes_the_model_and_checkpoint_resumes(ros, launch, tmp_path, demo_bags):
     model_dir = tmp_path / "models"
     srv = start_learner(launch, ros, model_dir)

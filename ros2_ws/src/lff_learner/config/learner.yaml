@@ -26,3 +26,4 @@ learner:
     stream: true
     min_speed: 0.05              # [rad/s] a trial's stream ends once the command stays slower ...
     settle_time: 0.2             # [s] ... for this long, or at 1.5 x the longest demonstration
+    auto_stop: true              # false: stream until ~/stop_trial

@@ -98,6 +98,8 @@ PARAMETERS: dict[str, tuple[Any, str]] = {
                         "(after having been faster than twice this) [rad/s]"),
     "settle_time": (0.2, "... for this long [s]; the stream also ends 1.5 x the longest "
                          "demonstration after its first command (001)"),
+    "auto_stop": (True, "end a trial's stream by the min_speed / settle_time / 1.5 x rule; "
+                        "false: stream until ~/stop_trial (an outside controller decides)"),
 }
 
 _SKIP_LOG_PERIOD = 2.0  # [s] between warnings about joint states that lack a joint
@@ -362,7 +364,8 @@ class LearnerNode(Node):
             self._stats = _TrialStats()
             self._end_rule = TrialEndDetector(TrialEndRule(
                 max_duration=self._model.max_rollout_duration,
-                min_speed=self._param("min_speed"), settle_time=self._param("settle_time")))
+                min_speed=self._param("min_speed"), settle_time=self._param("settle_time"))
+            ) if self._param("auto_stop") else None
             self._summary = None
             self._trial_active = True
             response.success = True
@@ -440,6 +443,8 @@ class LearnerNode(Node):
         self._command.data = command
         self._command_pub.publish(self._command)
         self._stats.add(msg.header.stamp, velocity, info)
+        if self._end_rule is None:
+            return
         speed = math.sqrt(float(velocity @ velocity))
         reason = self._end_rule.update(msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec,
                                        speed)
