@@ -79,6 +79,17 @@ def query(ros, srv, position, reset=True):
     return ros.call(srv["query"], QueryVelocity.Request(position=list(position), reset=reset))
 
 
+def stream_endpoints(ros):
+    """The learner's stream seen from outside: its commands, its trial summaries and a
+    /joint_states publisher, each matched with the learner."""
+    commands = ros.subscribe(Float64MultiArray, "/velocity_controller/commands",
+                             qos_profile_sensor_data, wait_for_publishers=1)
+    summaries = ros.subscribe(TrialSummary, "/learner/trial_summary", STATUS_QOS)
+    states = ros.publisher(JointState, "/joint_states", qos_profile_sensor_data,
+                           wait_for_subscribers=1)
+    return commands, summaries, states
+
+
 def test_query_before_fit_says_no_model(ros, launch, tmp_path):
     srv = start_learner(launch, ros, tmp_path / "models")
     status = ros.subscribe(ModelStatus, "/learner/status", STATUS_QOS, wait_for_publishers=1)
@@ -122,11 +133,7 @@ def test_joints_default_to_the_bags_demo_info_and_fit_at_start_up(ros, launch, t
 def test_streaming_one_command_per_state_in_joint_order(ros, launch, tmp_path, demo_bags):
     srv = start_learner(launch, ros, tmp_path / "models")
     assert fit(ros, srv, demo_bags).ok
-    commands = ros.subscribe(Float64MultiArray, "/velocity_controller/commands",
-                             qos_profile_sensor_data, wait_for_publishers=1)
-    summaries = ros.subscribe(TrialSummary, "/learner/trial_summary", STATUS_QOS)
-    states = ros.publisher(JointState, "/joint_states", qos_profile_sensor_data,
-                           wait_for_subscribers=1)
+    commands, summaries, states = stream_endpoints(ros)
     policy = library_model(demo_bags).policy()
     assert ros.call(srv["start"], Trigger.Request()).success
     previous, positions = None, np.linspace([0.02, 0.01], [1.0, 0.5], 25)
@@ -160,11 +167,7 @@ def test_the_stream_ends_itself_at_1_5_x_the_longest_demonstration_unless_told_n
         ros, launch, tmp_path, demo_bags, auto_stop):
     srv = start_learner(launch, ros, tmp_path / "models", auto_stop=auto_stop)
     assert fit(ros, srv, demo_bags).ok
-    commands = ros.subscribe(Float64MultiArray, "/velocity_controller/commands",
-                             qos_profile_sensor_data, wait_for_publishers=1)
-    summaries = ros.subscribe(TrialSummary, "/learner/trial_summary", STATUS_QOS)
-    states = ros.publisher(JointState, "/joint_states", qos_profile_sensor_data,
-                           wait_for_subscribers=1)
+    commands, summaries, states = stream_endpoints(ros)
     assert ros.call(srv["start"], Trigger.Request()).success
     # the cap is 1.5 x the longest demonstration's motion (1.09 s, rest trimmed): 1.64 s of
     # state stamps; the state at 2 s gets its command and the stream's closing zero

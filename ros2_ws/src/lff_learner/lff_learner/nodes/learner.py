@@ -232,8 +232,16 @@ class LearnerNode(Node):
         return trial_seed(self._param("seed"), PURPOSES[purpose], n,
                           self._trials_on_model if purpose == "trial" else 0)
 
-    def _save(self, model: LearnedModel) -> str:
-        return str(self._store.save(model))
+    def _commit(self, model: LearnedModel) -> tuple[str, OSError | None]:
+        """Checkpoint ``model`` and serve it; on a failed write keep the last good model.
+
+        Returns the checkpoint's path, or ("", the error)."""
+        try:
+            checkpoint = str(self._store.save(model))
+        except OSError as exc:
+            return "", exc
+        self._install(model, checkpoint)
+        return checkpoint, None
 
     def _status(self, message: str) -> ModelStatus:
         status = ModelStatus()
@@ -290,11 +298,9 @@ class LearnerNode(Node):
                               **self._policy_options())
         except (BagError, ValueError) as exc:
             return False, f"fit failed: {exc}"
-        try:
-            checkpoint = self._save(model)
-        except OSError as exc:
-            return False, f"fit done but the checkpoint could not be written: {exc}"
-        self._install(model, checkpoint)
+        checkpoint, error = self._commit(model)
+        if error:
+            return False, f"fit done but the checkpoint could not be written: {error}"
         message = (f"fitted {method} on {len(demos)} bag(s), {model.n_points} points, joints "
                    f"{', '.join(joints)}: K={model.n_components} by BIC over {k_min}..{k_max} x "
                    f"{restarts} restarts in {time.monotonic() - t0:.2f} s; checkpoint "
@@ -491,11 +497,9 @@ class LearnerNode(Node):
                                    source=source)
         except (BagError, ValueError) as exc:
             return False, f"update rejected: {exc}"
-        try:
-            checkpoint = self._save(updated)
-        except OSError as exc:
-            return False, f"update not applied: the checkpoint could not be written: {exc}"
-        self._install(updated, checkpoint)
+        checkpoint, error = self._commit(updated)
+        if error:
+            return False, f"update not applied: the checkpoint could not be written: {error}"
         record = updated.last_update
         reward = "" if math.isnan(record["reward"]) else f", reward {record['reward']:.3f}"
         return True, (f"merged {record['n_points']} points of {source} "

@@ -14,6 +14,9 @@ from typing import Sequence
 import mujoco
 import numpy as np
 
+from ..task import Outcome
+from .fixtures import Box
+
 REST_SPEED = 0.05
 """A ball slower than this is "nearly still" [m/s]."""
 MOVING_SPEED = 0.3
@@ -103,3 +106,12 @@ class BallTracker:
         :data:`SETTLE_TIME`)."""
         return (self.moved and self._still_since is not None
                 and float(data.time) - self._still_since >= SETTLE_TIME - 1e-9)
+
+    def update_towards(self, data: mujoco.MjData, basket: Box) -> Outcome | None:
+        """:meth:`update`, then the success once the ball has come to rest inside ``basket``
+        (the region between a basket's walls); None otherwise."""
+        self.update(data)
+        if self.resting(data) and basket.contains(self.position(data)):
+            return Outcome(success=True, reward=1.0, time=float(data.time),
+                           note="the ball came to rest in the basket")
+        return None

@@ -85,12 +85,11 @@ class Basket(ScriptedTask):
     def update(self, model: mujoco.MjModel, data: mujoco.MjData) -> Outcome | None:
         self._push.update(data)
         ball = self._ball
-        ball.update(data)
+        success = ball.update_towards(data, self._inside)
+        if success is not None:
+            return success
         position = ball.position(data)
         resting = ball.resting(data)
-        if resting and self._inside.contains(position):
-            return Outcome(success=True, reward=1.0, time=float(data.time),
-                           note="the ball came to rest in the basket")
         touch = ball.first_touch
         gone = touch is not None and position[2] < self._inside.lower[2]
         if not (resting or gone):

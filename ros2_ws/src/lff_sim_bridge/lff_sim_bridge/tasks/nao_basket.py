@@ -97,12 +97,11 @@ class NaoBasket(ScriptedTask):
         if data.eq_active[self._grip] and data.qpos[self._pitch] >= self.release_angle:
             data.eq_active[self._grip] = 0
         ball = self._ball
-        ball.update(data)
+        success = ball.update_towards(data, self._inside)
+        if success is not None:
+            return success
         position = ball.position(data)
         resting = ball.resting(data)
-        if resting and self._inside.contains(position):
-            return Outcome(success=True, reward=1.0, time=float(data.time),
-                           note="the ball came to rest in the basket")
         crossing = ball.descent(self._rim)
         gone = crossing is not None and position[2] < self._rim and not self._inside.above(
             position)
