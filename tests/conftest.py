@@ -95,14 +95,29 @@ class RosHarness:
             raise TimeoutError(f"service {name} not available after {timeout} s")
         return cli
 
-    def call(self, client: Any, request: Any, timeout: float = 30.0) -> Any:
-        future = client.call_async(request)
+    def call(self, client: Any, request: Any, timeout: float = 30.0,
+             resend_after: float | None = None) -> Any:
+        """Call and wait for the reply.
+
+        ``resend_after`` [s]: send the request again when no reply came by then (doubling),
+        for a request that may safely be served twice. Fast DDS loses a request sent before
+        the server has discovered a client created a moment ago (its volatile reader skips
+        what a writer it did not know yet sent), so a first call can go unanswered."""
+        deadline = time.monotonic() + timeout
         done = threading.Event()
-        future.add_done_callback(lambda _f: done.set())
-        if not done.wait(timeout):
-            client.remove_pending_request(future)
-            raise TimeoutError(f"no reply from {client.srv_name} in {timeout} s")
-        return future.result()
+        futures = []
+        wait = resend_after or timeout
+        while True:
+            future = client.call_async(request)
+            future.add_done_callback(lambda _f: done.set())
+            futures.append(future)
+            if done.wait(max(min(wait, deadline - time.monotonic()), 0.0)):
+                return next(f for f in futures if f.done()).result()
+            if time.monotonic() >= deadline:
+                for f in futures:
+                    client.remove_pending_request(f)
+                raise TimeoutError(f"no reply from {client.srv_name} in {timeout} s")
+            wait *= 2
 
     def subscribe(self, msg_type: Any, topic: str, qos: QoSProfile | int = 10,
                   wait_for_publishers: int = 0, timeout: float = 30.0) -> Collector:

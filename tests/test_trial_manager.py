@@ -75,7 +75,8 @@ def test_human_labels_drive_the_session(ros, launch, tmp_path, flipup_demo_bags)
     labels = ros.client(LabelTrial, "/trial_manager/label_trial")
     session = Session(ros)
     # nothing waits for a label yet
-    early = ros.call(labels, LabelTrial.Request(trial_id=1, success=False, reward=math.nan))
+    early = ros.call(labels, LabelTrial.Request(trial_id=1, success=False, reward=math.nan),
+                     resend_after=2.0)  # a refusal, so safe to send twice
     assert not early.ok and "no trial is waiting" in early.message
     assert session.send(**goal(flipup_demo_bags, tmp_path / "s", label_mode="human",
                                max_trials=5)).accepted
@@ -165,14 +166,17 @@ def test_restarted_manager_continues_the_session(ros, launch, tmp_path, flipup_d
     assert not refused.success and "holds another session" in refused.message
 
 
-# seeds that bench/bench_sessions.py shows succeeding in process; the DDS session must match
-@pytest.mark.parametrize("seed", [1, 5])
-def test_auto_labelled_dmm_session_reaches_success(ros, launch, tmp_path, flipup_demo_bags, seed):
+# bench/bench_sessions.py runs the same sessions in process: seed 1 succeeds at trial 4, seed 5
+# at trial 3; over DDS the trials must be the same
+@pytest.mark.parametrize("seed, first_success", [(1, 4), (5, 3)])
+def test_auto_labelled_dmm_session_reaches_success(ros, launch, tmp_path, flipup_demo_bags, seed,
+                                                   first_success):
     start_nodes(launch, tmp_path / "s", method="dmm", seed=seed)
     session = Session(ros)
     assert session.send(**dict(goal(flipup_demo_bags, tmp_path / "s", max_trials=20),
                                seed=seed)).accepted
     result = session.result(timeout=600)
     assert result.success, result.message
+    assert result.first_success == first_success
     assert (tmp_path / "s" / "session.png").is_file()
     assert read_trial(result.bag_paths[-1]).success

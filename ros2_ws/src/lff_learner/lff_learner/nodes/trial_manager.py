@@ -40,7 +40,7 @@ from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor, \
     SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import qos_profile_sensor_data
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
@@ -83,7 +83,19 @@ PARAMETERS: dict[str, tuple[Any, str]] = {
     "outcome_timeout": (30.0, "wall time to wait for the sim's outcome after the stream [s]"),
     "node_timeout": (120.0, "wall time to wait for a learner or sim that went away [s]"),
 }
+# What a trial bag records must be every state: the update learns from it, and one state
+# missing makes a DDS session differ from the same session in process. DDS threads queue the
+# samples while this node's Python is busy (a bag chunk being compressed takes milliseconds, a
+# lockstep sim publishes ~3000 states/s): a deep queue, and reliable where the sim's states are.
+RECORD_STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=2000,
+                              reliability=ReliabilityPolicy.RELIABLE)
+RECORD_COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=2000,
+                                reliability=ReliabilityPolicy.BEST_EFFORT)
 _POLL = 0.05  # [s] how often a waiting session checks for cancellation and lost nodes
+# [s] a node absent from the graph this long has gone: Fast DDS's graph can miss a live node
+# for a moment under load, and a killed one leaves it within its 3 s lease
+_GONE_AFTER = 1.5
+_MAX_LOSSES = 10  # the same trial lost this many times in a row ends the session
 
 
 class TrialLost(Exception):
@@ -111,10 +123,10 @@ class _Io:
         p = manager.param
         n = self.node
         self.command_topic = p("command_topic")
-        n.create_subscription(JointState, p("state_topic"), self._on_state,
-                              qos_profile_sensor_data, raw=True)
+        n.create_subscription(JointState, p("state_topic"), self._on_state, RECORD_STATE_QOS,
+                              raw=True)
         n.create_subscription(Float64MultiArray, p("command_topic"), self._on_command,
-                              qos_profile_sensor_data, raw=True)
+                              RECORD_COMMAND_QOS, raw=True)
         n.create_subscription(TrialOutcome, p("outcome_topic"), self._on_outcome, 10)
         learner, sim = p("learner").rstrip("/"), p("sim").rstrip("/")
         self._status_topic = f"{learner}/status"
@@ -166,9 +178,10 @@ class _Io:
         self._status_sub = self.node.create_subscription(ModelStatus, self._status_topic,
                                                          self._on_status, STATUS_QOS)
 
-    def alive(self, name: str) -> bool:
-        return name in {f"{ns.rstrip('/')}/{node}" for node, ns in
-                        self.node.get_node_names_and_namespaces()}
+    def node_names(self) -> set[str]:
+        """The fully qualified names of the nodes in the graph now."""
+        return {f"{ns.rstrip('/')}/{node}" for node, ns in
+                self.node.get_node_names_and_namespaces()}
 
 
 class TrialManager(Node):
@@ -323,6 +336,7 @@ class TrialManager(Node):
                  f"{settings.task}, {settings.method}, {len(settings.demo_bags)} demonstrations,"
                  f" {len(records)} trials done, budget {max_trials}")
         trial_id = len(records) + 1
+        losses = 0
         while not any(r.success for r in records) and trial_id <= max_trials:
             if self._cancel():
                 break
@@ -330,10 +344,16 @@ class TrialManager(Node):
                 self._sync_learner(settings, records)
                 record, exploration = self._trial(trial_id, settings, directory, records)
             except TrialLost as exc:
+                losses += 1
+                if losses >= _MAX_LOSSES:
+                    raise SessionError(f"trial {trial_id} was lost {losses} times in a row, "
+                                       f"last: {exc}") from exc
                 log.warning(f"{exc}: trial {trial_id} is discarded if it had started, and runs "
                             "(again) once the nodes are back")
+                self._end_lost_trial()
                 self._wait_for_nodes()
                 continue
+            losses = 0
             records.append(record)
             fb = RunSession.Feedback(trial_id=trial_id, success=record.success,
                                      reward=record.reward, exploration=exploration,
@@ -493,6 +513,12 @@ class TrialManager(Node):
                    watch_learner=False)
         self._wait(lambda: io.summary is not None, time.monotonic() + 10.0,
                    "the learner's trial summary")
+        # The verdict can overtake the last states on their way here: the bag is complete,
+        # and the same as in process, only with every state up to the verdict's stamp.
+        decided = _seconds(io.outcomes[trial_id].header.stamp)
+        self._wait(lambda: (io.recorded_until or 0.0) >= decided - 1e-9,
+                   time.monotonic() + 10.0, "the trial's joint states up to its verdict",
+                   watch_learner=False)
         with io.lock:
             io.recorder = None
         return io.outcomes[trial_id], io.summary, reason
@@ -501,18 +527,24 @@ class TrialManager(Node):
               watch_learner: bool = True) -> None:
         io = self.io
         last_check = 0.0
+        watched = {io.sim_name: "sim"}
+        if watch_learner:
+            watched[io.learner_name] = "learner"
+        missing_since: dict[str, float] = {}
         while not done():
             now = time.monotonic()
             if now > deadline:
                 raise TrialLost(f"timed out waiting for {what}")
             if self._cancel():
                 raise TrialLost("the session was cancelled")
-            if now - last_check > 0.5:
+            if now - last_check > 0.25:
                 last_check = now
-                if watch_learner and not io.alive(io.learner_name):
-                    raise TrialLost(f"the learner {io.learner_name} went away")
-                if not io.alive(io.sim_name):
-                    raise TrialLost(f"the sim {io.sim_name} went away")
+                present = io.node_names()
+                for name, role in watched.items():
+                    if name in present:
+                        missing_since.pop(name, None)
+                    elif now - missing_since.setdefault(name, now) >= _GONE_AFTER:
+                        raise TrialLost(f"the {role} {name} went away")
             io.wake.wait(_POLL)
             io.wake.clear()
 
@@ -570,6 +602,18 @@ class TrialManager(Node):
         if future.result() is None:
             raise TrialLost(f"no reply from {client.srv_name}")
         return future.result()
+
+    def _end_lost_trial(self) -> None:
+        """Stop a stream the learner may still run for a lost trial, so that the trial can
+        start again; a learner that is gone has none."""
+        io = self.io
+        with io.lock:
+            io.recorder = None
+        if io.stop_trial.service_is_ready():
+            try:
+                self._call(io.stop_trial, Trigger.Request(), timeout=5.0)
+            except TrialLost:
+                pass
 
     def _wait_for_nodes(self) -> None:
         io = self.io
