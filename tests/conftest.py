@@ -9,6 +9,7 @@ launch : per-test :class:`Launcher`; every process it started is stopped (SIGINT
 """
 from __future__ import annotations
 
+import signal
 import threading
 import time
 from pathlib import Path
@@ -83,6 +84,16 @@ class RosHarness:
         return [f"{ns.rstrip('/')}/{name}" for name, ns in
                 self.node.get_node_names_and_namespaces()]
 
+    def node_ids(self, name: str) -> set[tuple[int, ...]]:
+        """The nodes called ``name`` (e.g. "/learner") in the graph now, each by the GID of its
+        /rosout publisher. A node killed in an earlier test can linger in this long-lived
+        node's graph, and one stopping can still be listed while its successor starts: tests
+        follow a process's own node by its id, never by name alone."""
+        full = name if name.startswith("/") else f"/{name}"
+        return {tuple(info.endpoint_gid) for info in
+                self.node.get_publishers_info_by_topic("/rosout")
+                if f"{info.node_namespace.rstrip('/')}/{info.node_name}" == full}
+
     def wait_for_node(self, name: str, timeout: float = 30.0) -> None:
         """Wait until a node called ``name`` (e.g. "/learner") is in the graph."""
         full = name if name.startswith("/") else f"/{name}"
@@ -146,6 +157,8 @@ class Launcher:
     def __init__(self, ros: RosHarness, log_dir: Path) -> None:
         self._ros = ros
         self.group = ProcessGroup(log_dir=log_dir)
+        # label -> (node name, ids of its node): what kill() waits to see gone
+        self._nodes: dict[str, tuple[str, set[tuple[int, ...]]]] = {}
 
     @property
     def processes(self) -> list[ManagedProcess]:
@@ -157,13 +170,15 @@ class Launcher:
             extra: tuple[str, ...] = ()) -> ManagedProcess:
         """Start ``ros2 run package executable`` and wait until ``wait_node`` is discovered."""
         label = name or executable
+        before = self._ros.node_ids(wait_node) if wait_node else set()
         proc = self.group.start(label, ros2_run(package, executable, params, remaps,
                                                 extra=extra))
         if wait_node:
             try:
                 self._ros.wait_until(
-                    lambda: f"/{wait_node.lstrip('/')}" in self._ros.node_names()
-                    or not proc.running(), timeout, f"node {wait_node}")
+                    lambda: self._ros.node_ids(wait_node) - before or not proc.running(),
+                    timeout, f"node {wait_node}")
+                self._nodes[label] = (wait_node, self._ros.node_ids(wait_node) - before)
             except TimeoutError:
                 raise TimeoutError(f"node {wait_node} of {label} not discovered in {timeout} s;"
                                    f" log:\n{proc.log_text(LOG_TAIL_BYTES)}")
@@ -171,6 +186,18 @@ class Launcher:
                 raise RuntimeError(f"{label} exited with {proc.poll()}; log:\n"
                                    f"{proc.log_text(LOG_TAIL_BYTES)}")
         return proc
+
+    def kill(self, proc: ManagedProcess, timeout: float = 30.0) -> None:
+        """SIGKILL ``proc`` (a crash: nothing flushed) and wait until its node has left the
+        graph (Fast DDS: within the 3 s lease of config/fastdds_localhost.xml)."""
+        name, ids = self._nodes[proc.name]
+        proc.signal_group(signal.SIGKILL)
+        proc.popen.wait(10)
+        try:
+            self._ros.wait_until(lambda: not ids & self._ros.node_ids(name), timeout,
+                                 f"{name} of {proc.name} to leave the graph")
+        except TimeoutError as exc:
+            raise TimeoutError(f"{exc}; nodes now: {sorted(self._ros.node_names())}") from None
 
     def stop_all(self) -> None:
         self.group.stop_all()

@@ -1,7 +1,6 @@
 """The learner node over DDS, started through `ros2 run`: fit from bags, queries that equal the
 library's, streaming, updates, checkpoints and resume, and every bad input of the issue."""
 import math
-import signal
 from pathlib import Path
 
 import numpy as np
@@ -219,9 +218,7 @@ def test_update_changes_the_model_and_checkpoint_resumes(ros, launch, tmp_path, 
     assert bad.status.n_updates == 1
 
     # A crash (SIGKILL, nothing flushed) loses nothing that was acknowledged.
-    launch.processes[-1].signal_group(signal.SIGKILL)
-    launch.processes[-1].popen.wait(10)
-    ros.wait_until(lambda: "/learner" not in ros.node_names(), 20, "the learner to vanish")
+    launch.kill(launch.processes[-1])
     status = ros.subscribe(ModelStatus, "/learner/status", STATUS_QOS)
     srv = start_learner(launch, ros, model_dir)
     resumed = status.wait_for(predicate=lambda m: any(s.fitted for s in m), timeout=30)[-1]

@@ -319,9 +319,16 @@ def test_teach_mode_guide_torque_moves_the_teach_joint_and_the_others_hold(sim, 
     drift = np.abs(positions(unguided) - WAM.home).max(axis=0)
     assert drift[i] < 1e-3, drift
     guide = ros.publisher(JointState, f"/{node.name}/guide", 10, wait_for_subscribers=1)
-    guide.publish(JointState(name=[elbow, "wam/base_yaw_joint"], effort=[3.0, 1.0]))
-    moved = node.states.wait_for(lambda m: m[-1].position[i] > WAM.home[i] + 0.1, 20.0,
-                                 "the elbow to move 0.1 rad")
+    push = JointState(name=[elbow, "wam/base_yaw_joint"], effort=[3.0, 1.0])
+    # A hand pushes as a stream (the demonstrator's guide stream does too): a single message
+    # can be lost while the sim has not yet discovered this publisher.
+    deadline = time.monotonic() + 20.0
+    while not node.states.messages[-1].position[i] > WAM.home[i] + 0.1:
+        assert time.monotonic() < deadline, "the elbow did not move 0.1 rad in 20 s"
+        guide.publish(push)
+        node.states.wait_for(lambda m, n=len(node.states.messages): len(m) > n + 10, 5.0,
+                             "10 more states")
+    moved = node.states.messages
     np.testing.assert_allclose(positions(moved)[:, held], np.tile(WAM.home[held],
                                                                     (len(moved), 1)), atol=5e-3)
     assert node.proc.wait_for_output("not teach joints", 10.0), node.proc.log_text()

@@ -1,7 +1,6 @@
 """The trial manager over DDS with the real sim bridge and learner processes: labelled sessions,
 the baseline that keeps failing, resuming after a node is killed, and bad labels."""
 import math
-import signal
 import threading
 
 import pytest
@@ -114,9 +113,7 @@ def test_learner_killed_mid_session_resumes_without_losing_a_trial(ros, launch, 
                                max_trials=6)).accepted
     outcomes.wait_for(2, timeout=120)
     learner = next(p for p in launch.processes if p.name == "learner")
-    learner.signal_group(signal.SIGKILL)
-    learner.popen.wait(10)
-    ros.wait_until(lambda: "/learner" not in ros.node_names(), 30, "the learner to vanish")
+    launch.kill(learner)
     launch.run("lff_learner", "learner", name="learner_again", wait_node="learner",
                params={"method": "mean", "seed": 1,
                        "model_dir": str(SessionDirectory(tmp_path / "s").model_dir)})
@@ -143,10 +140,7 @@ def test_restarted_manager_continues_the_session(ros, launch, tmp_path, flipup_d
                                max_trials=3)).accepted
     outcomes.wait_for(1, timeout=120)
     manager = next(p for p in launch.processes if p.name == "trial_manager")
-    manager.signal_group(signal.SIGKILL)
-    manager.popen.wait(10)
-    ros.wait_until(lambda: "/trial_manager" not in ros.node_names(), 30,
-                   "the trial manager to vanish")
+    launch.kill(manager)
     done_before = len(SessionDirectory(tmp_path / "s").completed())
     assert done_before >= 1
     launch.run("lff_learner", "trial_manager", name="trial_manager_again",

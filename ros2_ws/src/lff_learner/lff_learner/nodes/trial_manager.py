@@ -86,11 +86,11 @@ PARAMETERS: dict[str, tuple[Any, str]] = {
 # What a trial bag records must be every state: the update learns from it, and one state
 # missing makes a DDS session differ from the same session in process. DDS threads queue the
 # samples while this node's Python is busy (a bag chunk being compressed takes milliseconds, a
-# lockstep sim publishes ~3000 states/s): a deep queue, and reliable where the sim's states are.
-RECORD_STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=2000,
-                              reliability=ReliabilityPolicy.RELIABLE)
-RECORD_COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=2000,
-                                reliability=ReliabilityPolicy.BEST_EFFORT)
+# lockstep sim publishes ~3000 states/s), so the queue is deep; best effort, so that any
+# /joint_states publisher matches (a reliable reader would not hear a sensor-data publisher).
+# A bag is closed only once the state at the verdict is in (TrialManager._stream).
+RECORD_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=2000,
+                        reliability=ReliabilityPolicy.BEST_EFFORT)
 _POLL = 0.05  # [s] how often a waiting session checks for cancellation and lost nodes
 # [s] a node absent from the graph this long has gone: Fast DDS's graph can miss a live node
 # for a moment under load, and a killed one leaves it within its 3 s lease
@@ -123,10 +123,10 @@ class _Io:
         p = manager.param
         n = self.node
         self.command_topic = p("command_topic")
-        n.create_subscription(JointState, p("state_topic"), self._on_state, RECORD_STATE_QOS,
+        n.create_subscription(JointState, p("state_topic"), self._on_state, RECORD_QOS,
                               raw=True)
         n.create_subscription(Float64MultiArray, p("command_topic"), self._on_command,
-                              RECORD_COMMAND_QOS, raw=True)
+                              RECORD_QOS, raw=True)
         n.create_subscription(TrialOutcome, p("outcome_topic"), self._on_outcome, 10)
         learner, sim = p("learner").rstrip("/"), p("sim").rstrip("/")
         self._status_topic = f"{learner}/status"
