@@ -107,13 +107,16 @@ class RosHarness:
         return cli
 
     def call(self, client: Any, request: Any, timeout: float = 30.0,
-             resend_after: float | None = None) -> Any:
-        """Call and wait for the reply.
+             resend_after: float | None = 5.0) -> Any:
+        """Call and wait for the first reply.
 
-        ``resend_after`` [s]: send the request again when no reply came by then (doubling),
-        for a request that may safely be served twice. Fast DDS loses a request sent before
-        the server has discovered a client created a moment ago (its volatile reader skips
-        what a writer it did not know yet sent), so a first call can go unanswered."""
+        ``resend_after`` [s]: send the request again when no reply came by then (doubling);
+        None sends it once. Fast DDS loses a request sent before the server has discovered a
+        client created a moment ago (its volatile reader skips what a writer it did not know
+        yet sent), and a reply the server cannot match within 100 ms ("failed to send response
+        (timeout)"), so a first call can go unanswered. Every service here answers in well
+        under 5 s, so a resend only repeats a call that was lost; pass None where serving a
+        request twice would matter even then."""
         deadline = time.monotonic() + timeout
         done = threading.Event()
         futures = []

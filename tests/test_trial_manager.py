@@ -74,8 +74,7 @@ def test_human_labels_drive_the_session(ros, launch, tmp_path, flipup_demo_bags)
     labels = ros.client(LabelTrial, "/trial_manager/label_trial")
     session = Session(ros)
     # nothing waits for a label yet
-    early = ros.call(labels, LabelTrial.Request(trial_id=1, success=False, reward=math.nan),
-                     resend_after=2.0)  # a refusal, so safe to send twice
+    early = ros.call(labels, LabelTrial.Request(trial_id=1, success=False, reward=math.nan))
     assert not early.ok and "no trial is waiting" in early.message
     assert session.send(**goal(flipup_demo_bags, tmp_path / "s", label_mode="human",
                                max_trials=5)).accepted
