@@ -20,16 +20,16 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import re
 import shutil
-import tempfile
 from dataclasses import asdict, dataclass, field
 from os import PathLike
 from pathlib import Path
 
 from lff_teach.bags import (DEMO_INFO_TOPIC, PARTIAL_SUFFIX, TRIAL_OUTCOME_TOPIC, BagError,
                             demo_info_data, read_bag, trial_outcome_data)
+
+from .atomic import atomic_write
 
 #: How a human grade scales the merged trial's point weights (000 Sect. 8 tutelage). A trial
 #: graded better than the previous one pulls the model towards it twice as hard (the seeds'
@@ -198,7 +198,8 @@ class SessionDirectory:
                     "session_dir or the same settings")
             return True
         self.path.mkdir(parents=True, exist_ok=True)
-        _write_atomically(self.settings_file, json.dumps(asdict(settings), indent=2) + "\n")
+        with atomic_write(self.settings_file) as handle:
+            handle.write(json.dumps(asdict(settings), indent=2) + "\n")
         return False
 
     def settings(self) -> SessionSettings:
@@ -253,16 +254,3 @@ def read_trial(bag: str | PathLike[str]) -> TrialRecord:
                        failure_mode=info.failure_mode, reward=info.reward, grade=outcome.grade,
                        label_source=outcome.label_source, duration=outcome.duration,
                        note=outcome.note)
-
-
-def _write_atomically(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as handle:
-            handle.write(text)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
