@@ -448,12 +448,12 @@ class LearnerNode(Node):
         command.frombytes(velocity.tobytes())
         self._command.data = command
         self._command_pub.publish(self._command)
-        self._stats.add(msg.header.stamp, velocity, info)
+        t = stamp[0] + 1e-9 * stamp[1]
+        speed = math.sqrt(float(velocity @ velocity))
+        self._stats.add(t, speed, info)
         if self._end_rule is None:
             return
-        speed = math.sqrt(float(velocity @ velocity))
-        reason = self._end_rule.update(msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec,
-                                       speed)
+        reason = self._end_rule.update(t, speed)
         if reason is not None:
             self._end_stream(reason)
             self.get_logger().info(f"trial stream ended: {reason}")
@@ -526,8 +526,8 @@ class _TrialStats:
         self._first = self._last = None
         self._eps_sum = self._eps_max = self._iter_sum = self._peak = 0.0
 
-    def add(self, stamp: Any, velocity: np.ndarray, info: Any) -> None:
-        t = stamp.sec + 1e-9 * stamp.nanosec
+    def add(self, t: float, speed: float, info: Any) -> None:
+        """One command: at state time ``t`` [s], of norm ``speed`` [rad/s]."""
         if self._first is None:
             self._first = t
         self._last = t
@@ -535,7 +535,7 @@ class _TrialStats:
         self._eps_sum += info.exploration
         self._eps_max = max(self._eps_max, info.exploration)
         self._iter_sum += info.iterations
-        self._peak = max(self._peak, float(np.sqrt(velocity @ velocity)))
+        self._peak = max(self._peak, speed)
 
     def message(self, stamp: Any, stop_reason: str) -> TrialSummary:
         n = max(self.commands, 1)
