@@ -73,7 +73,7 @@ class Simulation:
     control_rate : control periods per second [Hz]; :meth:`step` advances one period
     timestep : MuJoCo timestep [s]; the control period must be a whole number of timesteps
     controlled_joints : the joints :meth:`step` commands, in command order (default: the
-        task's, else every servoed joint that is not a teach joint)
+        task's, else every servoed joint, less the teach joints)
     gravity_compensation : compensate the robot's weight in its motors
     teach_joints : passive, gravity-compensated joints moved by :meth:`set_guide`
     hold_gain : position-correction gain of the servo law [1/s], 0 <= hold_gain <
@@ -95,9 +95,10 @@ class Simulation:
         self.timestep, self.control_period, self._substeps = _periods(control_rate, timestep)
         self.teach_joints = self._servoed(teach_joints, "teach_joints")
         if controlled_joints is None:
-            controlled_joints = (self.task.controlled_joints if self.task is not None else
-                                 [j for j in self.robot.actuated_joints
-                                  if j not in self.teach_joints])
+            # Teaching a task's own joint by hand leaves the task's other joints commanded.
+            controlled_joints = [j for j in (self.task.controlled_joints if self.task is not None
+                                             else self.robot.actuated_joints)
+                                 if j not in self.teach_joints]
         self.controlled_joints = self._servoed(controlled_joints, "controlled_joints")
         both = set(self.teach_joints) & set(self.controlled_joints)
         if both:
@@ -268,7 +269,10 @@ class Simulation:
             if joint in self.robot.mimic:
                 raise ValueError(f"{field}: {joint} follows {self.robot.mimic[joint]} and has "
                                  "no servo of its own")
-            self.robot.index(joint)
+            try:
+                self.robot.index(joint)
+            except ValueError as err:  # the robot says "joint: ..."; the caller passed field
+                raise ValueError(f"{field}: {str(err).partition(': ')[2]}") from None
         if len(set(names)) != len(names):
             raise ValueError(f"{field}: joints listed twice in {', '.join(names)}")
         return names

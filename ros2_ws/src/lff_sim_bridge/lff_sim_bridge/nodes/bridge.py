@@ -37,7 +37,7 @@ import numpy as np
 
 from lff_sim_bridge.robot import load_robot
 from lff_sim_bridge.sim import JointStateSample, Simulation
-from lff_sim_bridge.task import Outcome, get_task
+from lff_sim_bridge.task import Outcome
 
 from .sim_config import SimConfig
 
@@ -422,19 +422,10 @@ class SimBridge:
     def _simulation(self, task: str, stream: np.random.Generator) -> Simulation:
         """A Simulation of the parameters with ``task``; errors name the node's parameters."""
         c = self._config
-        robot = load_robot(c.robot)
-        for field in ("controlled_joints", "teach_joints"):
-            # The robot names an unknown joint "joint"; the user knows the parameter.
-            _renamed(robot.indices, {"joint": field})(getattr(c, field))
-        controlled = c.controlled_joints or None
-        if controlled is None and task and c.teach_joints:
-            # Teaching a task's own joint by hand: the task's other joints stay commanded.
-            controlled = tuple(j for j in get_task(task).controlled_joints
-                               if j not in c.teach_joints)
         return _renamed(Simulation, _PARAMETER_OF_ARGUMENT)(
-            robot, task or None, seed=stream, control_rate=c.rate, timestep=c.timestep,
-            controlled_joints=controlled, gravity_compensation=c.gravity_compensation,
-            teach_joints=c.teach_joints)
+            load_robot(c.robot), task or None, seed=stream, control_rate=c.rate,
+            timestep=c.timestep, controlled_joints=c.controlled_joints or None,
+            gravity_compensation=c.gravity_compensation, teach_joints=c.teach_joints)
 
     def _open_viewer(self) -> None:
         """Open MuJoCo's viewer, or log why not (MuJoCo exits the process without a display)."""

@@ -130,8 +130,7 @@ class Demonstrator(Node):
             raise ValueError(f"parameter task: {task_name} has no scripted reference attempts")
         self.motion = plan_motion(self.task, self.kind, self.variability, self.seed)
         # The hand feels the arm as the sim builds it: teach joint passive, the rest held.
-        sim = Simulation(self.task.robot, self.task, controlled_joints=(),
-                         teach_joints=(self.task.joint,))
+        sim = Simulation(self.task.robot, self.task, teach_joints=(self.task.joint,))
         self.period = sim.control_period
         self.hand = GuidingHand(self.motion, HandGains(joint_inertia(sim, self.task.joint),
                                                        frequency, damping_ratio),
