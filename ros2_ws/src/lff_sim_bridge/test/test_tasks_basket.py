@@ -143,11 +143,3 @@ def test_attempt_in_the_window_puts_the_ball_in_the_basket(sim):
     assert x_low + radius - 1e-3 <= x <= x_high - radius + 1e-3
     assert y_low < y < y_high and z == pytest.approx(floor + radius, abs=2e-3)
     assert touched <= {"pad"}
-
-
-def test_window_survives_small_timing_changes_and_is_well_inside_the_velocity_limit(sim):
-    task = sim.task
-    centre = 0.5 * sum(task.success_window)
-    for factor in (0.98, 1.02):
-        assert play(sim, task.attempt(centre * factor)).success
-    assert task.success_window[1] <= 0.72 * sim.robot.velocity_limit[sim.robot.index(task.joint)]

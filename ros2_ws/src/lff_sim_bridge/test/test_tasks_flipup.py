@@ -170,12 +170,3 @@ def test_a_hand_that_stops_under_or_short_of_the_block_is_judged_before_the_time
         assert set(touched) == {"wam/palm"} and math.radians(45) < phi[-1] < math.radians(85)
     else:
         assert not touched and closest == pytest.approx(math.pi / 2, abs=0.01)
-
-
-def test_window_survives_small_timing_changes_and_is_well_inside_the_velocity_limit(sim):
-    task = sim.task
-    centre = 0.5 * sum(task.success_window)
-    for factor in (0.98, 1.02):
-        assert play(sim, task.attempt(centre * factor)).success
-    limit = sim.robot.velocity_limit[sim.robot.index(task.joint)]
-    assert task.success_window[1] <= 0.72 * limit

@@ -97,11 +97,3 @@ def test_throw_in_the_window_lands_in_the_basket(sim):
     _, _, lower, upper = basket(sim.model)
     assert np.all(path[-1] > lower) and np.all(path[-1] < upper)
     assert not touched_robot
-
-
-def test_window_survives_small_timing_changes_and_is_well_inside_the_velocity_limit(sim):
-    task = sim.task
-    centre = 0.5 * sum(task.success_window)
-    for factor in (0.98, 1.02):
-        assert play(sim, task.attempt(centre * factor)).success
-    assert task.success_window[1] <= 0.7 * sim.robot.velocity_limit[sim.robot.index(task.joint)]

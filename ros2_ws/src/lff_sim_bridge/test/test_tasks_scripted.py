@@ -106,6 +106,19 @@ def test_the_mean_of_the_two_reference_failures_fails_too_slow(name):
         assert play(sim, task.attempt(peak)).failure_mode == task.failure_modes[0], peak
 
 
+@pytest.mark.parametrize("name, limit_fraction", [("flipup", 0.72), ("basket", 0.72),
+                                                   ("nao_basket", 0.7)])
+def test_window_survives_small_timing_changes_and_is_well_inside_the_velocity_limit(
+        name, limit_fraction):
+    task = get_task(name)
+    sim = Simulation(task.robot, task)
+    centre = 0.5 * sum(task.success_window)
+    for factor in (0.98, 1.02):
+        assert play(sim, task.attempt(centre * factor)).success
+    limit = sim.robot.velocity_limit[sim.robot.index(task.joint)]
+    assert task.success_window[1] <= limit_fraction * limit
+
+
 def test_rollout_steps_until_the_verdict_and_play_returns_it():
     task = get_task("flipup")
     sim = Simulation("wam", task)
