@@ -43,11 +43,11 @@ def session(task_name: str, method: str, reward: bool, seed: int, max_trials: in
     from lff_learner.dataset import build_dataset
     from lff_learner.demos import load_demonstrations
     from lff_learner.model import fit_model
-    from lff_learner.session import TrialEndDetector, TrialEndRule, update_reward
+    from lff_learner.session import TrialEndDetector, TrialEndRule, trial_seed, update_reward
     from lff_sim_bridge.sim import Simulation
     from lff_sim_bridge.task import get_task
 
-    from lff_learner.nodes.learner import PARAMETERS, PURPOSES, trial_seed
+    from lff_learner.nodes.learner import PARAMETERS
 
     # The learner node's defaults, so in-process sessions are the node's sessions.
     p = {name: default for name, (default, _) in PARAMETERS.items()}
@@ -64,7 +64,7 @@ def session(task_name: str, method: str, reward: bool, seed: int, max_trials: in
     trials, trials_on_model = [], 0
     for trial_id in range(1, max_trials + 1):
         sim.reset(seed=seed * 1000 + trial_id)
-        policy = model.policy(trial_seed(seed, PURPOSES["trial"], model.n_updates,
+        policy = model.policy(trial_seed(seed, "trial", model.n_updates,
                                          trials_on_model))
         trials_on_model += 1
         detector = TrialEndDetector(TrialEndRule(model.max_rollout_duration, p["min_speed"],
@@ -97,7 +97,7 @@ def session(task_name: str, method: str, reward: bool, seed: int, max_trials: in
             model = model.update(np.array(positions), np.array(stamps), success=False,
                                  failure_mode=outcome.failure_mode,
                                  reward=update_reward(outcome.reward) if reward else math.nan,
-                                 random_state=trial_seed(seed, PURPOSES["update"],
+                                 random_state=trial_seed(seed, "update",
                                                          model.n_updates))
             trials_on_model = 0
         except ValueError:  # the trial manager skips a trial the learner refuses to merge

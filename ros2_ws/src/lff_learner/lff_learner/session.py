@@ -26,6 +26,8 @@ from dataclasses import asdict, dataclass, field
 from os import PathLike
 from pathlib import Path
 
+import numpy as np
+
 from lff_teach.bags import (DEMO_INFO_TOPIC, PARTIAL_SUFFIX, TRIAL_OUTCOME_TOPIC, BagError,
                             demo_info_data, read_bag, trial_outcome_data)
 
@@ -53,6 +55,18 @@ def update_reward(reward: float) -> float:
     """The reward a reward-weighted update uses for a trial: its reward, or 0 when it has none
     (a trial the task could not judge, e.g. a timeout, earned nothing)."""
     return 0.0 if math.isnan(reward) else float(reward)
+
+
+#: The learner's random streams, one per purpose (see :func:`trial_seed`).
+PURPOSES = {"query": 1, "update": 2, "trial": 3}
+
+
+def trial_seed(seed: int, purpose: str, n_updates: int, trials_on_model: int = 0) -> int:
+    """The seed of one of the learner's random streams: one per (session seed, purpose,
+    model version, trial started on that version). The learner node and the in-process
+    session benchmark both draw from these, so their sessions are the same."""
+    sequence = np.random.SeedSequence([seed, PURPOSES[purpose], n_updates, trials_on_model])
+    return int(sequence.generate_state(1)[0])
 
 
 @dataclass(frozen=True)

@@ -28,7 +28,7 @@ import sys
 import time
 from array import array
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 import rclpy
@@ -51,7 +51,7 @@ from lff_learner.dataset import build_dataset
 from lff_learner.demos import load_demonstration, load_demonstrations
 from lff_learner.model import METHODS, LearnedModel, fit_model
 from lff_learner.policy import PolicyOptions
-from lff_learner.session import TrialEndDetector, TrialEndRule
+from lff_learner.session import TrialEndDetector, TrialEndRule, trial_seed
 
 STATUS_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -103,8 +103,6 @@ PARAMETERS: dict[str, tuple[Any, str]] = {
 }
 
 _SKIP_LOG_PERIOD = 2.0  # [s] between warnings about joint states that lack a joint
-PURPOSES = {"query": 1, "update": 2, "trial": 3}
-
 
 class LearnerNode(Node):
     def __init__(self) -> None:
@@ -167,10 +165,13 @@ class LearnerNode(Node):
         if not 0.0 <= self._param("reg_covar") < 1.0:
             problems.append(f"reg_covar must be in [0, 1) (0: the method's default), got "
                             f"{self._param('reg_covar')}")
-        try:
-            self._policy_options()
-        except ValueError as exc:
-            problems.append(str(exc))
+        for check in (self._policy_options,
+                      lambda: TrialEndRule(1.0, self._param("min_speed"),
+                                           self._param("settle_time"))):
+            try:
+                check()
+            except ValueError as exc:
+                problems.append(str(exc))
         if problems:
             raise ValueError("invalid parameters: " + "; ".join(problems))
 
@@ -218,6 +219,7 @@ class LearnerNode(Node):
 
     def _install(self, model: LearnedModel, checkpoint: str) -> None:
         self._model = model
+        self._index_cache.clear()  # the new model's joints may be others
         self._checkpoint = checkpoint
         self._trials_on_model = 0
         self._query_policy = model.policy(self._rng_seed("query"))
@@ -229,7 +231,7 @@ class LearnerNode(Node):
         streams (a trial run again after a lost attempt repeats it exactly), and a trial that
         could not be merged is followed by a different one."""
         n = self._model.n_updates if self._model is not None else 0
-        return trial_seed(self._param("seed"), PURPOSES[purpose], n,
+        return trial_seed(self._param("seed"), purpose, n,
                           self._trials_on_model if purpose == "trial" else 0)
 
     def _commit(self, model: LearnedModel) -> tuple[str, OSError | None]:
@@ -396,6 +398,17 @@ class LearnerNode(Node):
         self.get_logger().info(response.message)
         return response
 
+    def _skip(self, describe: Callable[[], str]) -> None:
+        """A joint state that gets no command: counted, and logged at most every 2 s
+        (``describe`` says what was wrong with it, called only when logging)."""
+        self._stats.skipped += 1
+        now = time.monotonic()
+        if now - self._last_skip_log > _SKIP_LOG_PERIOD:
+            self._last_skip_log = now
+            self.get_logger().warning(
+                f"joint state {describe()} (expected joints {', '.join(self._model.joints)}): no "
+                f"command sent ({self._stats.skipped} skipped so far)")
+
     def _end_stream(self, reason: str) -> TrialSummary:
         """Stop streaming, leave the robot still and say what the trial's stream did."""
         self._trial_policy = None
@@ -427,21 +440,17 @@ class LearnerNode(Node):
             return
         index = self._joint_index(tuple(msg.name))
         if index is None or len(msg.position) != len(msg.name):
-            self._stats.skipped += 1
-            now = time.monotonic()
-            if now - self._last_skip_log > _SKIP_LOG_PERIOD:
-                self._last_skip_log = now
-                missing = [j for j in self._model.joints if j not in msg.name]
-                self.get_logger().warning(
-                    f"joint state without {', '.join(missing) or 'a position per name'} "
-                    f"(expected joints {', '.join(self._model.joints)}): no command sent "
-                    f"({self._stats.skipped} skipped so far)")
+            self._skip(lambda: "without " + (", ".join(
+                j for j in self._model.joints if j not in msg.name) or "a position per name"))
             return
         stamp = (msg.header.stamp.sec, msg.header.stamp.nanosec)
         if stamp == self._last_stamp and stamp != (0, 0):
             return  # a state published again (a lockstep sim waiting): answered already
         self._last_stamp = stamp
         state = np.frombuffer(msg.position, dtype=float)[index]
+        if not np.isfinite(state).all():
+            self._skip(lambda: f"with non-finite positions {state.tolist()}")
+            return
         velocity, info = policy.velocity(state, self._previous)
         self._previous = velocity
         command = array("d")
@@ -508,13 +517,6 @@ class LearnerNode(Node):
                       f", weight {record['weight']:g}) into class "
                       f"{record['class'] or 'all'}; update {updated.n_updates}; checkpoint "
                       f"{checkpoint}")
-
-
-def trial_seed(seed: int, purpose: int, n_updates: int, trials_on_model: int = 0) -> int:
-    """The learner's random streams: one per (seed, purpose, model version, trial on it); the
-    in-process session benchmark uses the same, so its sessions are the node's."""
-    sequence = np.random.SeedSequence([seed, purpose, n_updates, trials_on_model])
-    return int(sequence.generate_state(1)[0])
 
 
 class _TrialStats:
