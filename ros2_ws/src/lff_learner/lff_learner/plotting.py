@@ -43,20 +43,23 @@ def plot_session(demo_bags: Sequence[str | PathLike[str]], trials: Sequence[Tria
     BagError, ValueError
         a bag cannot be read
     """
-    demos = [load_demonstration(b) for b in demo_bags]
-    joints = demos[0][1]
+    loaded = [load_demonstration(b) for b in demo_bags]
+    joints = loaded[0][1]
+    # each bag read and differenced once, for every joint's axis
+    demo_curves = [(demo, state_velocity(demo.positions, demo.stamps)) for demo, _ in loaded]
+    trial_curves = []
+    for record in trials:
+        trial, _ = load_demonstration(record.bag_path, joints)
+        trial_curves.append((record, state_velocity(trial.positions, trial.stamps)))
     n = len(joints)
     fig, axes = plt.subplots(1, n, figsize=(6.4 * min(n, 3), 4.8), squeeze=False)
     cmap = plt.get_cmap("viridis")
     failures = sum(not r.success for r in trials)
     for j, ax in enumerate(axes[0]):
-        for demo, _ in demos:
-            x, v = state_velocity(demo.positions, demo.stamps)
+        for demo, (x, v) in demo_curves:
             label = f"demonstration: {demo.failure_mode or ('success' if demo.success else 'failure')}"
             ax.plot(x[:, j], v[:, j], "--", lw=1.8, label=label if j == 0 else None)
-        for k, record in enumerate(trials):
-            trial, _ = load_demonstration(record.bag_path, joints)
-            x, v = state_velocity(trial.positions, trial.stamps)
+        for k, (record, (x, v)) in enumerate(trial_curves):
             if record.success:
                 ax.plot(x[:, j], v[:, j], color="tab:green", lw=3.0, zorder=5,
                         label=f"trial {record.trial_id}: success" if j == 0 else None)
