@@ -243,3 +243,22 @@ def test_joint_states_without_velocities_read_as_none(tmp_path, info):
     demo = read_demonstration(write_demonstration(tmp_path / "d", states, info))
     assert demo.joint_states.velocities is None and demo.joint_states.efforts is None
     np.testing.assert_array_equal(demo.joint_states.positions, states.positions)
+
+
+@pytest.mark.parametrize("little_endian", [True, False])
+def test_header_stamp_is_read_from_the_cdr_bytes_as_the_decoders_read_it(little_endian):
+    from rclpy.serialization import serialize_message
+    from sensor_msgs.msg import JointState
+
+    from lff_teach.bags import header_stamp_ns
+    from lff_teach.typestore import typestore
+
+    msg = joint_state_message(["a", "b"], [0.1, 0.2], stamp=1234.000056789)
+    cdr = typestore().serialize_cdr(msg, "sensor_msgs/msg/JointState",
+                                    little_endian=little_endian)
+    assert header_stamp_ns(cdr) == msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec
+    ros = JointState(name=["a"], position=[1.0])
+    ros.header.stamp.sec, ros.header.stamp.nanosec = 7, 999_999_999
+    assert header_stamp_ns(serialize_message(ros)) == 7_999_999_999
+    with pytest.raises(ValueError, match="cannot hold a header stamp"):
+        header_stamp_ns(cdr[:11])

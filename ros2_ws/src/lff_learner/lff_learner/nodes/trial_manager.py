@@ -41,7 +41,6 @@ from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor, \
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
@@ -53,7 +52,7 @@ from lff_teach.bags import (DEMO_INFO_TOPIC, DEMO_INFO_TYPE, FLOAT64_MULTI_ARRAY
                             JOINT_STATE_TYPE, JOINT_STATES_TOPIC, QOS_LATCHED,
                             QOS_SENSOR_DATA, TRIAL_OUTCOME_TOPIC, TRIAL_OUTCOME_TYPE,
                             BagError, BagRecorder, DemoInfoData, TrialOutcomeData,
-                            demo_info_message, trial_outcome_message)
+                            demo_info_message, header_stamp_ns, trial_outcome_message)
 
 from lff_learner.model import METHODS
 from lff_learner.nodes.learner import STATUS_QOS
@@ -111,7 +110,6 @@ class _Io:
 
     def __init__(self, manager: "TrialManager") -> None:
         self.node = Node("_trial_manager_io")  # hidden: a leading underscore
-        self._m = manager
         self.lock = threading.Lock()
         self.recorder: BagRecorder | None = None
         self.recorded_until: float | None = None  # stamp of the last state recorded
@@ -144,13 +142,13 @@ class _Io:
     # callbacks (the io executor's thread)
 
     def _on_state(self, data: bytes) -> None:
-        msg = deserialize_message(data, JointState)
-        t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+        stamp = header_stamp_ns(data)  # ~3000 states/s in lockstep: no decoding
+        t = 1e-9 * stamp
         with self.lock:
             self.sim_time = t
             # A lockstep sim waiting for its first command publishes its state again.
             if self.recorder is not None and t != self.recorded_until:
-                self.recorder.write(JOINT_STATES_TOPIC, _ns(t), data)
+                self.recorder.write(JOINT_STATES_TOPIC, stamp, data)
                 self.recorded_until = t
 
     def _on_command(self, data: bytes) -> None:
@@ -342,7 +340,7 @@ class TrialManager(Node):
                 break
             try:
                 self._sync_learner(settings, records)
-                record, exploration = self._trial(trial_id, settings, directory, records)
+                record, exploration = self._trial(trial_id, settings, directory)
             except TrialLost as exc:
                 losses += 1
                 if losses >= _MAX_LOSSES:
@@ -427,8 +425,8 @@ class TrialManager(Node):
 
     # -- one trial -----------------------------------------------------------------------
 
-    def _trial(self, trial_id: int, settings: SessionSettings, directory: SessionDirectory,
-               records: list[TrialRecord]) -> tuple[TrialRecord, float]:
+    def _trial(self, trial_id: int, settings: SessionSettings, directory: SessionDirectory
+               ) -> tuple[TrialRecord, float]:
         io, log = self.io, self.get_logger()
         status = self._learner_status()
         if status is None or not status.fitted:

@@ -18,6 +18,7 @@ from lff_teach.bags.layout import (DEMO_INFO_TOPIC, DEMO_INFO_TYPE, DEMO_KINDS,
                                    TOPIC_TYPES, TRIAL_OUTCOME_TOPIC, TRIAL_OUTCOME_TYPE)
 from lff_teach.bags.messages import (demo_info_data, demo_info_message,
                                      float64_multi_array_message, header_message,
+                                     header_stamp_ns,
                                      joint_state_message, seconds_to_ns, skeleton_frame,
                                      skeleton_message, time_message, time_seconds,
                                      trial_outcome_data, trial_outcome_message)
@@ -33,7 +34,8 @@ __all__ = [
     "JOINT_STATE_TYPE", "JointStates", "PARTIAL_SUFFIX", "QOS_LATCHED", "QOS_RELIABLE",
     "QOS_SENSOR_DATA", "SKELETON_TOPIC", "SKELETON_TYPE", "TOPIC_TYPES", "TRIAL_OUTCOME_TOPIC",
     "TRIAL_OUTCOME_TYPE", "TrialOutcomeData", "demo_info_data", "demo_info_message",
-    "float64_multi_array_message", "header_message", "joint_state_message", "offered_qos",
+    "float64_multi_array_message", "header_message", "header_stamp_ns", "joint_state_message",
+    "offered_qos",
     "read_bag", "read_demonstration", "rewrite_demo_info", "seconds_to_ns", "skeleton_frame",
     "skeleton_message", "time_message", "time_seconds", "trial_outcome_data",
     "trial_outcome_message", "write_demonstration",

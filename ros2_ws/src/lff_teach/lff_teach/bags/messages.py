@@ -5,6 +5,7 @@ message type, ready for :meth:`lff_teach.bags.BagRecorder.write_message`.
 """
 from __future__ import annotations
 
+import struct
 from collections.abc import Sequence
 from typing import Any
 
@@ -26,6 +27,23 @@ def seconds_to_ns(seconds: float, name: str = "stamp") -> int:
     if value < 0.0:
         raise ValueError(f"{name} must be >= 0 s, got {value}")
     return int(round(value * NANOSECONDS))
+
+
+def header_stamp_ns(cdr: bytes | bytearray | memoryview) -> int:
+    """The header stamp [ns] of a serialized message whose first field is a std_msgs/Header
+    (JointState, Skeleton, ...), read from its CDR bytes without decoding the rest: what a
+    recorder on a 500 Hz topic needs of each message.
+
+    Raises
+    ------
+    ValueError
+        fewer bytes than an encapsulation header and a stamp
+    """
+    if len(cdr) < 12:
+        raise ValueError(f"cdr: {len(cdr)} bytes cannot hold a header stamp (12 needed)")
+    # encapsulation 0x0001 is CDR little endian, 0x0000 big endian
+    sec, nanosec = struct.unpack_from("<iI" if cdr[1] & 1 else ">iI", cdr, 4)
+    return sec * 1_000_000_000 + nanosec
 
 
 def time_message(seconds: float) -> Any:
