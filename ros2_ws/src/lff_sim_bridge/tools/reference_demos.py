@@ -29,7 +29,7 @@ import numpy as np
 
 from lff_sim_bridge.sim import Simulation
 from lff_sim_bridge.task import get_task
-from lff_sim_bridge.tasks.scripted import ScriptedTask, minimum_jerk
+from lff_sim_bridge.tasks.scripted import ScriptedTask, minimum_jerk, run_commands
 from lff_teach.bags import DemoInfoData, JointStates, write_demonstration
 
 LEAD = 0.2
@@ -70,11 +70,7 @@ def demonstrate(task: ScriptedTask, kind: str, factor: float, out: Path,
     commands = np.concatenate([np.zeros(round(LEAD / period)),
                                minimum_jerk(start, attempt.end_position, attempt.duration, period),
                                np.zeros(round(TAIL / period))])
-    samples = [sim.joint_state()]
-    step = 0
-    while step < commands.size or sim.outcome() is None:
-        samples.append(sim.step((commands[step] if step < commands.size else 0.0,)))
-        step += 1
+    samples = [sim.joint_state(), *run_commands(sim, commands, min_steps=commands.size)]
     outcome = sim.outcome()
     mode = "success" if outcome.success else outcome.failure_mode
     info = DemoInfoData(task=task.name, robot=task.robot, joints=(task.joint,), labelled=True,

@@ -16,6 +16,7 @@ import numpy as np
 
 from lff_sim_bridge.sim import Simulation
 from lff_sim_bridge.task import Outcome
+from lff_sim_bridge.tasks.scripted import check_one_joint_task, run_commands
 from lff_teach import validation
 
 
@@ -73,13 +74,9 @@ def replay(sim: Simulation, stamps: np.ndarray, positions: np.ndarray) -> Outcom
         no task or more than one controlled joint, a start outside the joint's limits, or a
         malformed trajectory
     """
-    if sim.task is None or len(sim.controlled_joints) != 1:
-        raise ValueError(f"sim: expected a Simulation of a 1-D task, got task {sim.task!r} "
-                         f"with controlled joints {sim.controlled_joints}")
+    check_one_joint_task(sim)
     commands = trajectory_commands(stamps, positions, sim.control_period)
     sim.reset(initial_position=[float(positions[0])])
-    step = 0
-    while sim.outcome() is None:
-        sim.step((commands[step] if step < commands.size else 0.0,))
-        step += 1
+    for _ in run_commands(sim, commands):
+        pass
     return sim.outcome()

@@ -199,13 +199,31 @@ def rollout(sim: Simulation, attempt: Attempt,
     ValueError
         When the Simulation has no task or more than one controlled joint.
     """
+    check_one_joint_task(sim)
+    start = sim.reset(seed=seed)[0]
+    yield from run_commands(sim, minimum_jerk(start, attempt.end_position, attempt.duration,
+                                              sim.control_period))
+
+
+def check_one_joint_task(sim: Simulation) -> None:
+    """ValueError unless ``sim`` is a Simulation of a task with one controlled joint."""
     if sim.task is None or len(sim.controlled_joints) != 1:
         raise ValueError(f"sim: expected a Simulation of a 1-D task, got task {sim.task!r} "
                          f"with controlled joints {sim.controlled_joints}")
-    start = sim.reset(seed=seed)[0]
-    commands = minimum_jerk(start, attempt.end_position, attempt.duration, sim.control_period)
+
+
+def run_commands(sim: Simulation, commands: np.ndarray, min_steps: int = 0
+                 ) -> Iterator[JointStateSample]:
+    """Step a one-joint task with ``commands`` [rad/s], one per control period, then with zero
+    velocity, until the task's verdict is in and at least ``min_steps`` periods have run.
+
+    Yields
+    ------
+    JointStateSample
+        The state after each period.
+    """
     step = 0
-    while sim.outcome() is None:
+    while step < min_steps or sim.outcome() is None:
         yield sim.step((commands[step] if step < commands.size else 0.0,))
         step += 1
 
