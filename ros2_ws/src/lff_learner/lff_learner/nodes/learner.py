@@ -32,8 +32,7 @@ from typing import Any, Callable
 
 import numpy as np
 import rclpy
-from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.exceptions import ParameterUninitializedException
+from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -45,6 +44,7 @@ from std_srvs.srv import Trigger
 from lff_msgs.msg import ModelStatus, TrialSummary
 from lff_msgs.srv import FitModel, QueryVelocity, UpdateModel
 from lff_teach.bags import BagError
+from lff_teach.nodes.parameters import declare_table, parameter_value
 
 from lff_learner.checkpoints import CheckpointStore
 from lff_learner.dataset import build_dataset
@@ -107,8 +107,7 @@ _SKIP_LOG_PERIOD = 2.0  # [s] between warnings about joint states that lack a jo
 class LearnerNode(Node):
     def __init__(self) -> None:
         super().__init__("learner")
-        for name, (default, description) in PARAMETERS.items():
-            self.declare_parameter(name, default, _descriptor(description))
+        declare_table(self, PARAMETERS)
         self._check_parameters()
         self._store = CheckpointStore(self._param("model_dir"))
         self._model: LearnedModel | None = None
@@ -145,10 +144,7 @@ class LearnerNode(Node):
     # -- parameters --------------------------------------------------------------------------
 
     def _param(self, name: str) -> Any:
-        try:
-            return self.get_parameter(name).value
-        except ParameterUninitializedException:
-            return []  # a string array declared without a value
+        return parameter_value(self, name)
 
     def _check_parameters(self) -> None:
         """Validate the start-up parameters; a learner that cannot run says why and exits."""
@@ -551,15 +547,11 @@ class _TrialStats:
         return summary
 
 
-def _descriptor(description: str) -> ParameterDescriptor:
-    return ParameterDescriptor(description=description)
-
-
 def main(args: list[str] | None = None) -> None:
     rclpy.init(args=args)
     try:
         node = LearnerNode()
-    except ValueError as exc:
+    except (ValueError, ParameterException) as exc:
         print(f"[learner] cannot start: {exc}", file=sys.stderr)
         rclpy.try_shutdown()
         sys.exit(2)

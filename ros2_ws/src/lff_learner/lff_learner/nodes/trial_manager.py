@@ -32,10 +32,9 @@ from pathlib import Path
 from typing import Any, Callable
 
 import rclpy
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.exceptions import ParameterUninitializedException
+from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor, \
     SingleThreadedExecutor
 from rclpy.node import Node
@@ -53,6 +52,7 @@ from lff_teach.bags import (DEMO_INFO_TOPIC, DEMO_INFO_TYPE, FLOAT64_MULTI_ARRAY
                             QOS_SENSOR_DATA, TRIAL_OUTCOME_TOPIC, TRIAL_OUTCOME_TYPE,
                             BagError, BagRecorder, DemoInfoData, TrialOutcomeData,
                             demo_info_message, header_stamp_ns, trial_outcome_message)
+from lff_teach.nodes.parameters import declare_table, parameter_value
 
 from lff_learner.model import METHODS
 from lff_learner.nodes.learner import STATUS_QOS
@@ -185,8 +185,7 @@ class _Io:
 class TrialManager(Node):
     def __init__(self) -> None:
         super().__init__("trial_manager")
-        for name, (default, description) in PARAMETERS.items():
-            self.declare_parameter(name, default, ParameterDescriptor(description=description))
+        declare_table(self, PARAMETERS)
         self.io = _Io(self)
         self._io_executor = SingleThreadedExecutor()
         self._io_executor.add_node(self.io.node)
@@ -211,10 +210,7 @@ class TrialManager(Node):
                                "trial manager: running a session from parameters")
 
     def param(self, name: str) -> Any:
-        try:
-            return self.get_parameter(name).value
-        except ParameterUninitializedException:
-            return []
+        return parameter_value(self, name)
 
     def shutdown(self) -> None:
         self._io_executor.shutdown()
@@ -661,7 +657,12 @@ def _outcome_msg(data: TrialOutcomeData) -> TrialOutcome:
 
 def main(args: list[str] | None = None) -> None:
     rclpy.init(args=args)
-    node = TrialManager()
+    try:
+        node = TrialManager()
+    except (ValueError, ParameterException) as exc:
+        print(f"[trial_manager] cannot start: {exc}", file=sys.stderr)
+        rclpy.try_shutdown()
+        sys.exit(2)
     executor = MultiThreadedExecutor(num_threads=3)
     executor.add_node(node)
     spinner = threading.Thread(target=_spin, args=(executor,), daemon=True)

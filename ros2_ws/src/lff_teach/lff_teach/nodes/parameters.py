@@ -1,4 +1,4 @@
-"""Declaring node parameters with descriptions, for the teach node and the bag player.
+"""Declaring node parameters with descriptions, for every node of the project.
 
 rclpy types a parameter by its default, which leaves two gaps these helpers close: a number
 given as ``2`` on the command line is an INTEGER and a DOUBLE parameter refuses it, and an empty
@@ -7,10 +7,11 @@ empty has to be declared by type alone.
 """
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Mapping
 
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
+from rclpy.exceptions import ParameterUninitializedException
 from rclpy.parameter import Parameter
 
 from lff_teach import validation
@@ -59,3 +60,31 @@ def declare_string_array(node: Node, name: str, description: str) -> list[str]:
                            ParameterDescriptor(description=description))
     empty = Parameter(name, Parameter.Type.STRING_ARRAY, [])
     return list(node.get_parameter_or(name, empty).value)
+
+
+def declare_table(node: Node, table: Mapping[str, tuple[Any, str]]) -> None:
+    """Declare every ``name: (default, description)`` of ``table``, each the way its default
+    needs: a float by :func:`declare_number`, ``Parameter.Type.STRING_ARRAY`` (an empty list) by
+    :func:`declare_string_array`, anything else by :func:`declare`; read them back with
+    :func:`parameter_value`.
+
+    Raises
+    ------
+    ValueError, rclpy.exceptions.ParameterException
+        an override that does not fit (the message names the parameter)
+    """
+    for name, (default, description) in table.items():
+        if default is Parameter.Type.STRING_ARRAY:
+            declare_string_array(node, name, description)
+        elif isinstance(default, float):
+            declare_number(node, name, default, description)
+        else:
+            declare(node, name, default, description)
+
+
+def parameter_value(node: Node, name: str) -> Any:
+    """The current value of a declared parameter; [] for a string array never given."""
+    try:
+        return node.get_parameter(name).value
+    except ParameterUninitializedException:
+        return []
