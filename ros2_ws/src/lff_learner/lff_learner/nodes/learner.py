@@ -32,7 +32,6 @@ from typing import Any, Callable
 
 import numpy as np
 import rclpy
-from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -44,6 +43,7 @@ from std_srvs.srv import Trigger
 from lff_msgs.msg import ModelStatus, TrialSummary
 from lff_msgs.srv import FitModel, QueryVelocity, UpdateModel
 from lff_teach.bags import BagError
+from lff_teach.nodes.oneshot import start_node
 from lff_teach.nodes.parameters import declare_table, parameter_value
 
 from lff_learner.checkpoints import CheckpointStore
@@ -169,7 +169,7 @@ class LearnerNode(Node):
             except ValueError as exc:
                 problems.append(str(exc))
         if problems:
-            raise ValueError("invalid parameters: " + "; ".join(problems))
+            raise ValueError("; ".join(problems))
 
     def _policy_options(self) -> dict[str, Any]:
         options = {name: self._param(name) for name in
@@ -549,11 +549,8 @@ class _TrialStats:
 
 def main(args: list[str] | None = None) -> None:
     rclpy.init(args=args)
-    try:
-        node = LearnerNode()
-    except (ValueError, ParameterException) as exc:
-        print(f"[learner] cannot start: {exc}", file=sys.stderr)
-        rclpy.try_shutdown()
+    node = start_node("learner", LearnerNode)
+    if node is None:
         sys.exit(2)
     try:
         rclpy.spin(node)

@@ -34,7 +34,6 @@ from typing import Any, Callable
 import rclpy
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor, \
     SingleThreadedExecutor
 from rclpy.node import Node
@@ -52,6 +51,7 @@ from lff_teach.bags import (DEMO_INFO_TOPIC, DEMO_INFO_TYPE, FLOAT64_MULTI_ARRAY
                             QOS_SENSOR_DATA, TRIAL_OUTCOME_TOPIC, TRIAL_OUTCOME_TYPE,
                             BagError, BagRecorder, DemoInfoData, TrialOutcomeData,
                             demo_info_message, header_stamp_ns, trial_outcome_message)
+from lff_teach.nodes.oneshot import start_node
 from lff_teach.nodes.parameters import declare_table, parameter_value
 
 from lff_learner.model import METHODS
@@ -657,11 +657,8 @@ def _outcome_msg(data: TrialOutcomeData) -> TrialOutcome:
 
 def main(args: list[str] | None = None) -> None:
     rclpy.init(args=args)
-    try:
-        node = TrialManager()
-    except (ValueError, ParameterException) as exc:
-        print(f"[trial_manager] cannot start: {exc}", file=sys.stderr)
-        rclpy.try_shutdown()
+    node = start_node("trial_manager", TrialManager)
+    if node is None:
         sys.exit(2)
     executor = MultiThreadedExecutor(num_threads=3)
     executor.add_node(node)

@@ -43,8 +43,6 @@ from typing import Any
 import numpy as np
 import rclpy
 from rclpy.duration import Duration
-from rclpy.exceptions import ParameterException
-from rclpy.logging import get_logger
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -52,6 +50,7 @@ from rclpy.time import Time
 from rosgraph_msgs.msg import Clock
 
 from lff_teach.bags import BagError
+from lff_teach.nodes.oneshot import start_node
 from lff_teach.nodes.parameters import declare, declare_number, declare_string_array
 from lff_teach.nodes.playback import Playlist, PlayedTopic, load_playlist
 
@@ -208,11 +207,8 @@ class BagPlayer(Node):
 
 def main(args: list[str] | None = None) -> int:
     rclpy.init(args=args)
-    try:
-        node = BagPlayer()
-    except (ValueError, ParameterException) as exc:
-        get_logger("bag_player").error(f"invalid parameter: {exc}")
-        rclpy.try_shutdown()
+    node = start_node("bag_player", BagPlayer)
+    if node is None:
         return 1
     try:
         return node.play()

@@ -68,6 +68,17 @@ def wait_for_match(count: Callable[[], int], timeout: float, what: str) -> None:
         time.sleep(GRAPH_POLL)
 
 
+def start_node(name: str, make_node: Callable[[], _N]) -> _N | None:
+    """``make_node()`` after ``rclpy.init``; None when its parameters are invalid (ValueError
+    or ParameterException: logged as "invalid parameter: ...", rclpy shut down)."""
+    try:
+        return make_node()
+    except (ValueError, ParameterException) as exc:
+        get_logger(name).error(f"invalid parameter: {exc}")
+        rclpy.try_shutdown()
+        return None
+
+
 def run_once(name: str, make_node: Callable[[], _N], job: Callable[[_N], bool],
              args: list[str] | None = None) -> int:
     """Make the node, spin it in a thread, run ``job(node)`` and shut down.
@@ -81,11 +92,8 @@ def run_once(name: str, make_node: Callable[[], _N], job: Callable[[_N], bool],
         "invalid parameter: ...")
     """
     rclpy.init(args=args)
-    try:
-        node = make_node()
-    except (ValueError, ParameterException) as exc:
-        get_logger(name).error(f"invalid parameter: {exc}")
-        rclpy.try_shutdown()
+    node = start_node(name, make_node)
+    if node is None:
         return NOT_DONE
     executor = SingleThreadedExecutor()
     executor.add_node(node)

@@ -19,9 +19,7 @@ import sys
 import threading
 
 import rclpy
-from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-from rclpy.logging import get_logger
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.time import Time
@@ -30,6 +28,7 @@ from sensor_msgs.msg import JointState
 from lff_msgs.msg import Skeleton
 from lff_msgs.srv import LabelDemo, StartDemo, StopDemo
 from lff_teach.bags import JOINT_STATES_TOPIC, SKELETON_TOPIC, seconds_to_ns
+from lff_teach.nodes.oneshot import start_node
 from lff_teach.nodes.parameters import declare, declare_number, declare_string_array
 from lff_teach.nodes.teach_prompt import HELP, PROMPT, parse_command
 from lff_teach.nodes.teach_session import NAO_ARM_JOINTS, Reply, TeachConfig, TeachSession
@@ -199,11 +198,8 @@ def run_prompt(node: TeachNode) -> None:
 
 def main(args: list[str] | None = None) -> int:
     rclpy.init(args=args)
-    try:
-        node = TeachNode()
-    except (ValueError, ParameterException) as exc:
-        get_logger("teach").error(f"invalid parameter: {exc}")
-        rclpy.try_shutdown()
+    node = start_node("teach", TeachNode)
+    if node is None:
         return 1
     # Single-threaded: rclpy's multi-threaded executor spent more than a core on a 300 Hz
     # stream and fell behind it (measured); this one takes it at a few percent.
