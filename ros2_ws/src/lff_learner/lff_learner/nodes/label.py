@@ -23,6 +23,7 @@ from rclpy.node import Node
 from lff_msgs.msg import TrialOutcome
 from lff_msgs.srv import LabelTrial
 from lff_learner.nodes.learner import STATUS_QOS
+from lff_teach.nodes.oneshot import PeerError, call
 
 GRADES = {"better": 1, "b": 1, "+": 1, "no change": 0, "same": 0, "n": 0, "": 0,
           "worse": -1, "w": -1, "-": -1}
@@ -70,14 +71,8 @@ class Labeller:
         self.arrived.set()
 
     def send(self, request: LabelTrial.Request, timeout: float = 10.0) -> LabelTrial.Response:
-        if not self.client.wait_for_service(timeout_sec=timeout):
-            raise TimeoutError(f"{self.client.srv_name} is not available")
-        done = threading.Event()
-        future = self.client.call_async(request)
-        future.add_done_callback(lambda _f: done.set())
-        if not done.wait(timeout):
-            raise TimeoutError(f"no reply from {self.client.srv_name}")
-        return future.result()
+        """Send a label; PeerError when the trial manager is not there or does not answer."""
+        return call(self.client, request, timeout)
 
 
 def main(args: list[str] | None = None) -> None:
@@ -122,7 +117,7 @@ def main(args: list[str] | None = None) -> None:
                     done.add(pending.trial_id)
     except (KeyboardInterrupt, ExternalShutdownException, EOFError):
         pass
-    except TimeoutError as exc:
+    except PeerError as exc:
         print(exc, file=sys.stderr)
         status = 1
     finally:
