@@ -3,7 +3,7 @@
 - BagRecorder.write of rclpy-serialised JointState messages (7 joints with positions,
   velocities, efforts), the teach node's 500 Hz path, per call;
 - BagRecorder.write_message of the same content built with the type store, per call;
-- read_demonstration of the resulting 10 s, 500 Hz bag;
+- read_demo_bag of the resulting 10 s, 500 Hz bag;
 - one synthetic throw: generation, and tracking + refinement to RShoulderPitch.
 
 Run: ``source env.sh && python bench/bench_bags.py``. Numbers taken while other work uses the
@@ -19,8 +19,8 @@ import numpy as np
 from rclpy.serialization import serialize_message
 from sensor_msgs.msg import JointState
 
-from lff_teach.bags import (JOINT_STATE_TYPE, JOINT_STATES_TOPIC, BagRecorder,
-                            joint_state_message, read_demonstration)
+from lff_common.bags import (JOINT_STATE_TYPE, JOINT_STATES_TOPIC, BagRecorder,
+                            joint_state_message, read_demo_bag)
 from lff_teach.refinement import RefinementError, refine_skeleton_throw
 from lff_teach.synthetic_skeleton import N_ACTORS, N_REPETITIONS, throw_over_head
 
@@ -69,9 +69,9 @@ def main() -> None:
         reads = []
         for _ in range(5):
             start = time.perf_counter()
-            demo = read_demonstration(Path(tmp) / "raw")
+            demo = read_demo_bag(Path(tmp) / "raw")
             reads.append(time.perf_counter() - start)
-        print(f"{'read_demonstration, 5000 msgs x 7 joints':<44} median "
+        print(f"{'read_demo_bag, 5000 msgs x 7 joints':<44} median "
               f"{np.median(reads) * 1e3:8.1f} ms  ({len(demo.joint_states)} rows)")
     generate, refine = [], []
     for actor in range(N_ACTORS):

@@ -25,7 +25,7 @@ import numpy as np
 from sklearn.mixture import GaussianMixture as SkGaussianMixture
 from threadpoolctl import threadpool_limits
 
-from lff_learner.dataset import Demonstration, build_dataset
+from lff_learner.dataset import Trajectory, build_dataset
 from lff_learner.gmm import select_by_bic
 
 K_RANGE = range(1, 9)
@@ -35,7 +35,7 @@ def data(points: int, seed: int) -> np.ndarray:
     rng = np.random.default_rng(seed)
     t = np.arange(points + 1) / 500.0
     s = t / t[-1]
-    demos = [Demonstration((a * (10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5)
+    demos = [Trajectory((a * (10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5)
                             + rng.normal(0.0, 2e-4, len(t)))[:, None], t, name=f"demo {a}")
              for a in (1.0, 1.4)]
     X = build_dataset(demos, rest_speed=0.0).X

@@ -142,7 +142,7 @@ def round_trips(result: dict, exact: bool) -> tuple[np.ndarray, int]:
 
 
 def synthetic_wam_bags(directory: Path) -> list[str]:
-    from lff_teach.bags import DemoInfoData, JointStates, write_demonstration
+    from lff_common.bags import DemoInfoData, JointStates, write_demo_bag
 
     t = np.arange(0.0, 2.0, 1.0 / RATE)
     paths = []
@@ -154,21 +154,21 @@ def synthetic_wam_bags(directory: Path) -> list[str]:
         positions = positions * amplitude * np.linspace(0.5, 1.0, 7)
         info = DemoInfoData(task="bench", robot="wam", joints=tuple(WAM_JOINTS), labelled=True,
                             failure_mode=mode, kind="kinesthetic", demonstrator="bench")
-        paths.append(str(write_demonstration(directory / mode, JointStates(
+        paths.append(str(write_demo_bag(directory / mode, JointStates(
             WAM_JOINTS, t, positions), info)))
     return paths
 
 
 def replay_states(bags: list[str], joints: list[str] | None) -> tuple[np.ndarray, list[str]]:
-    from lff_learner.demos import load_demonstrations
+    from lff_learner.demos import load_trajectories
 
-    demos, joints = load_demonstrations(bags, joints)
+    demos, joints = load_trajectories(bags, joints)
     return np.vstack([d.positions for d in demos]), list(joints)
 
 
 def measure(case: str, group, workdir: Path, seconds: float, joints: list[str],
             states: np.ndarray, learner_params: dict | None) -> tuple[np.ndarray, int]:
-    from lff_learner.processes import ros2_run
+    from lff_common.processes import ros2_run
 
     states_file = workdir / f"{case}_states.npy"
     np.save(states_file, states)
@@ -208,7 +208,7 @@ def main() -> None:
         return run_pinger(json.loads(args.joints), args.states, args.seconds, args.result,
                           args.start_trial)
 
-    from lff_learner.processes import ProcessGroup
+    from lff_common.processes import ProcessGroup
 
     os.environ.setdefault("ROS_DOMAIN_ID", str(np.random.default_rng().integers(1, 100)))
     with tempfile.TemporaryDirectory() as tmp, ProcessGroup(log_dir=Path(tmp) / "logs") as group:

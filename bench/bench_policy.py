@@ -28,13 +28,13 @@ import time
 
 import numpy as np
 
-from lff_learner.dataset import Demonstration, build_dataset
+from lff_learner.dataset import Trajectory, build_dataset
 from lff_learner.model import fit_model
 
 RATE = 500.0  # [Hz]
 
 
-def demonstrations(n_dims: int, seed: int = 0) -> list[Demonstration]:
+def demonstrations(n_dims: int, seed: int = 0) -> list[Trajectory]:
     rng = np.random.default_rng(seed)
     t = np.arange(0.0, 1.5, 1.0 / RATE)
     s = t / t[-1]
@@ -47,7 +47,7 @@ def demonstrations(n_dims: int, seed: int = 0) -> list[Demonstration]:
         strokes = [np.interp(t - d, t, shape) for d in lag]
         positions = np.stack(strokes, 1) * amplitude * per_joint
         positions += rng.normal(0.0, 2e-4, positions.shape)
-        out.append(Demonstration(positions, t, failure_mode=mode, name=f"{mode} {amplitude}"))
+        out.append(Trajectory(positions, t, failure_mode=mode, name=f"{mode} {amplitude}"))
     return out
 
 

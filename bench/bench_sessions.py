@@ -6,26 +6,20 @@ Usage (after ``source env.sh``)::
     python bench/bench_sessions.py                       # 10 seeds, 30 trials, both tasks
     python bench/bench_sessions.py --tasks flipup --seeds 3 --methods dmm
 
-Each session runs in-process, the same loop the trial manager runs over DDS: fit the learner's
-model on the shipped demonstrations (bags/<task>/), then per trial reset the Simulation (seed
-``session_seed * 1000 + trial``), stream the policy at 500 Hz on the simulated joint state
-(a new policy per trial, seeded like the learner node's), stop the stream by the same
-TrialEndRule (the task ends the trial, the commanded speed stays near zero, or 1.5 x the longest
-demonstration passes), let the world run with the joint held until the task monitor decides,
-and merge the trial's joint positions (sample-and-merge; reward-weighted with the sim's reward in
-reward mode). A session stops at the first success or after ``--max-trials``.
+Each session runs in process (lff_learner.inprocess.run_session): the trial manager's session
+runner with the learner node's defaults over a Simulation instead of DDS, so a seed gives the
+trials the nodes give. A session stops at the first success or after ``--max-trials``.
 
 Printed per task, method and reward mode: how many of the seeds succeeded within the budget and
-the mean +- std of the trials to first success over those, beside the seeds' figures (000 Sect.
-4.2: 4.2 trials FlipUp, 6.7 Basket, without reward; Table 1: 4.30 +- 0.48 and 7.67 +- 0.58 with
-reward). Our tasks are simulated, not the papers' hardware: compare order and ranking.
+the mean +- std of the trials to first success over those, beside the seeds' figures ([GB12]
+Sect. 4.2: 4.2 trials FlipUp, 6.7 Basket, without reward; Table 1: 4.30 +- 0.48 and 7.67 +- 0.58
+with reward). Our tasks are simulated, not the papers' hardware: compare order and ranking.
 ``--json FILE`` writes every session's trial list.
 """
 from __future__ import annotations
 
 import argparse
 import json
-import math
 import multiprocessing
 import sys
 import time
@@ -40,71 +34,25 @@ PAPER = {("flipup", False): "4.2 (10 sets)", ("basket", False): "6.7 (3 sets)",
 
 def session(task_name: str, method: str, reward: bool, seed: int, max_trials: int,
             bags: list[str]) -> dict:
-    from lff_learner.dataset import build_dataset
-    from lff_learner.demos import load_demonstrations
-    from lff_learner.model import fit_model
-    from lff_learner.session import TrialEndDetector, TrialEndRule, trial_seed, update_reward
-    from lff_sim_bridge.sim import Simulation
-    from lff_sim_bridge.task import get_task
+    from lff_learner.inprocess import run_session
 
-    from lff_learner.nodes.learner import PARAMETERS
-
-    # The learner node's defaults, so in-process sessions are the node's sessions.
-    p = {name: default for name, (default, _) in PARAMETERS.items()}
-    options = {k: p[k] for k in ("lambda_max", "exploration_norm", "optimizer", "first_step",
-                                 "multiway", "alpha")}
-    demos, joints = load_demonstrations(bags)
-    dataset = build_dataset(demos, smoothing=p["smoothing"], rest_speed=p["rest_speed"])
-    model = fit_model(dataset, joints, method, k_range=range(p["k_min"], p["k_max"] + 1),
-                      n_init=p["restarts"], random_state=seed, reward_weighted=reward,
-                      reg_covar=p["reg_covar"] or None, **options)
-    task = get_task(task_name)
-    sim = Simulation(task.robot, task, seed=seed)
-    columns = [sim.joint_names.index(j) for j in joints]
-    trials, trials_on_model = [], 0
-    for trial_id in range(1, max_trials + 1):
-        sim.reset(seed=seed * 1000 + trial_id)
-        policy = model.policy(trial_seed(seed, "trial", model.n_updates,
-                                         trials_on_model))
-        trials_on_model += 1
-        detector = TrialEndDetector(TrialEndRule(model.max_rollout_duration, p["min_speed"],
-                                                 p["settle_time"]))
-        state = sim.joint_state()
-        positions, stamps, exploration = [state.position[columns]], [state.time], []
-        previous, hold = None, np.zeros(len(joints))
-        while sim.outcome() is None:
-            # the learner node's stream: a command per state, the end rule on the state's time
-            t = state.time
-            velocity, info = policy.velocity(state.position[columns], previous)
-            previous = velocity
-            exploration.append(info.exploration)
-            state = sim.step(velocity)
-            positions.append(state.position[columns])
-            stamps.append(state.time)
-            if detector.update(t, float(np.linalg.norm(velocity))):
-                break
-        while sim.outcome() is None:  # the world goes on, the joint holds
-            state = sim.step(hold)
-            positions.append(state.position[columns])
-            stamps.append(state.time)
-        outcome = sim.outcome()
-        trials.append({"trial": trial_id, "success": outcome.success,
-                       "failure_mode": outcome.failure_mode, "reward": outcome.reward,
-                       "exploration": float(np.mean(exploration))})
-        if outcome.success:
-            break
-        try:
-            model = model.update(np.array(positions), np.array(stamps), success=False,
-                                 failure_mode=outcome.failure_mode,
-                                 reward=update_reward(outcome.reward) if reward else math.nan,
-                                 random_state=trial_seed(seed, "update",
-                                                         model.n_updates))
-            trials_on_model = 0
-        except ValueError:  # the trial manager skips a trial the learner refuses to merge
-            pass
-    first = next((t["trial"] for t in trials if t["success"]), None)
+    result = run_session(task_name, method, bags, seed=seed, max_trials=max_trials,
+                         reward_mode=reward, log=_QuietLog())
+    trials = [{"trial": r.trial_id, "success": r.success, "failure_mode": r.failure_mode,
+               "reward": r.reward, "exploration": e}
+              for r, e in zip(result.records, result.exploration)]
     return {"task": task_name, "method": method, "reward": reward, "seed": seed,
-            "first_success": first, "trials": trials}
+            "first_success": result.first_success or None, "trials": trials}
+
+
+class _QuietLog:
+    """The sessions' log, dropped: the table is what this benchmark prints."""
+
+    def info(self, message: str) -> None:
+        pass
+
+    def warning(self, message: str) -> None:
+        pass
 
 
 def _run(args: tuple) -> dict:

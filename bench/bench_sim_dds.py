@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lff_learner.processes import ProcessGroup, ros2_run
+from lff_common.processes import ProcessGroup, ros2_run
 from lff_sim_bridge.task import task_names
 
 RATE = 500.0  # [Hz]

@@ -29,9 +29,9 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
-from lff_learner.processes import ros2_run
+from lff_common.processes import ros2_run
 from lff_msgs.srv import StartDemo, StopDemo
-from lff_teach.bags import DemoInfoData, JointStates, read_demonstration, write_demonstration
+from lff_common.bags import DemoInfoData, JointStates, read_demo_bag, write_demo_bag
 
 RATE_HZ = 500
 PLAY_SECONDS = 4
@@ -113,7 +113,7 @@ def bench_teach(node: Node, directory: Path) -> None:
             publisher.publish(msg)
         reply = stopper.call(StopDemo.Request())
         cpu = cpu_seconds(proc.pid) - cpu_before
-        recorded = len(read_demonstration(reply.bag_path).joint_states)
+        recorded = len(read_demo_bag(reply.bag_path).joint_states)
         print(f"teach node, kinesthetic at {RATE_HZ} Hz, {RECORD_SECONDS} s: "
               f"{RATE_HZ * RECORD_SECONDS} published, {recorded} recorded, reply samples "
               f"{reply.samples}; node CPU {cpu:.2f} s ({100 * cpu / RECORD_SECONDS:.0f} % of a "
@@ -133,7 +133,7 @@ def main() -> None:
     spinner.start()
     with tempfile.TemporaryDirectory() as tmp:
         t = 1_700_000_000.0 + np.arange(RATE_HZ * PLAY_SECONDS) / RATE_HZ
-        bag = write_demonstration(Path(tmp) / "play", JointStates(
+        bag = write_demo_bag(Path(tmp) / "play", JointStates(
             names=JOINTS, stamps=t, positions=np.zeros((t.size, len(JOINTS)))),
             DemoInfoData(task="bench", robot="wam", joints=tuple(JOINTS)))
         bench_player(node, bag)

@@ -21,7 +21,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 
-from lff_learner.processes import ManagedProcess, ProcessGroup, ros2_run
+from lff_common.processes import ManagedProcess, ProcessGroup, ros2_run
 
 LOG_TAIL_BYTES = 30_000
 _PROCS = pytest.StashKey[list]()

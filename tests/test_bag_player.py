@@ -18,11 +18,11 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from lff_msgs.msg import DemoInfo
-from lff_teach.bags import (DEMO_INFO_TOPIC, FLOAT64_MULTI_ARRAY_TYPE, JOINT_STATES_TOPIC,
+from lff_common.bags import (DEMO_INFO_TOPIC, FLOAT64_MULTI_ARRAY_TYPE, JOINT_STATES_TOPIC,
                             QOS_LATCHED, QOS_RELIABLE, QOS_SENSOR_DATA, BagRecorder,
                             DemoInfoData, JointStates, float64_multi_array_message,
-                            write_demonstration)
-from lff_teach.nodes.playback import load_playlist, publisher_qos
+                            write_demo_bag)
+from lff_teach.playback import load_playlist, publisher_qos
 
 RATE_HZ = 200.0
 SAMPLES = 400  # 2 s
@@ -44,7 +44,7 @@ def bag(tmp_path_factory):
     positions = np.column_stack([np.arange(SAMPLES), -np.arange(SAMPLES)]) * 1e-3
     info = DemoInfoData(task="flipup", robot="wam", joints=("a",), labelled=True,
                         failure_mode="too_much", demonstrator="player-test")
-    return write_demonstration(tmp_path_factory.mktemp("player") / "demo",
+    return write_demo_bag(tmp_path_factory.mktemp("player") / "demo",
                                JointStates(names=["a", "b"], stamps=t, positions=positions), info)
 
 
@@ -173,7 +173,7 @@ def test_rate_zero_sends_everything_at_once_reliably(ros, launch, listen, bag):
     assert (arrivals[-1] - arrivals[0]) * 1e-9 < SAMPLES / RATE_HZ / 2
 
 
-def test_bad_bags_and_parameters_exit_1(ros, launch, bag, tmp_path):
+def test_bad_bags_and_parameters_exit_2(ros, launch, bag, tmp_path):
     corrupt = tmp_path / "corrupt"
     corrupt.mkdir()
     for part in bag.iterdir():
@@ -199,7 +199,7 @@ def test_bad_bags_and_parameters_exit_1(ros, launch, bag, tmp_path):
              for case, (params, _) in cases.items()}
     for case, (_, expected) in cases.items():
         proc = procs[case]
-        assert exit_status(ros, proc) == 1, f"{case}: {proc.log_text()}"
+        assert exit_status(ros, proc) == 2, f"{case}: {proc.log_text()}"
         for text in expected:
             assert text in proc.log_text(), f"{case}: {text!r} not in {proc.log_text()!r}"
 

@@ -19,14 +19,15 @@ import numpy as np
 import pytest
 import yaml
 
-from lff_learner.processes import ProcessGroup, ros2_run
+from lff_common.processes import ProcessGroup, ros2_run
 from lff_msgs.msg import TrialOutcome
 from lff_msgs.srv import StopDemo
-from lff_sim_bridge.nodes.bridge import SimBridge
-from lff_sim_bridge.nodes.sim import OUTCOME_QOS
-from lff_sim_bridge.nodes.sim_config import SimConfig
+from lff_sim_bridge.bridge import SimBridge
+from lff_common import interfaces
+from lff_common.ros.qos import profile
+from lff_sim_bridge.config import PARAMETERS as SIM_PARAMETERS
 from lff_sim_bridge.task import get_task
-from lff_teach.bags import read_bag, read_demonstration
+from lff_common.bags import read_bag, read_demo_bag
 from lff_teach.nodes.demonstrator import Demonstrator
 from lff_teach.nodes.skeleton_demonstrator import SkeletonDemonstrator
 from lff_teach.refinement import ThrowRefinement, refine_skeleton_throw
@@ -72,7 +73,7 @@ def bridge():
 
     def make(**params) -> SimBridge:
         stamps = []
-        b = SimBridge(SimConfig.from_parameters({"lockstep_timeout": 30.0, **params}),
+        b = SimBridge(SIM_PARAMETERS.config({"lockstep_timeout": 30.0, **params}),
                       lambda stamp, _state: stamps.append(stamp), lambda _end: None,
                       logging.getLogger("test_demonstrators"))
         b.stamps = stamps
@@ -139,7 +140,8 @@ class TeachRig:
             "task": "flipup", "use_sim_time": True, "joints": [SHOULDER],
             "state_topic": f"/{self.sim}/joint_states", "output_dir": str(self.output_dir)},
             {"__node": self.teach, "/clock": f"/{self.sim}/clock"}))
-        self.outcomes = ros.subscribe(TrialOutcome, f"/{self.sim}/trial_outcome", OUTCOME_QOS)
+        self.outcomes = ros.subscribe(TrialOutcome, f"/{self.sim}/trial_outcome",
+                                      profile(interfaces.OUTCOME_QOS))
         for name in (self.sim, self.teach):
             ros.wait_for_node(name)
         # Discovery has gone both ways once the teach node answers (it may see us first).
@@ -192,7 +194,7 @@ def test_the_demonstrator_makes_both_flipup_failures_and_the_sim_judges_them_so(
     for kind, status, log, outcome, bag in flipup_runs[:2]:
         assert status == 0, log
         assert (outcome.success, outcome.failure_mode) == (False, kind)
-        demo = read_demonstration(bag)
+        demo = read_demo_bag(bag)
         info = demo.info
         assert (info.labelled, info.success, info.failure_mode) == (True, False, kind)
         assert info.reward == outcome.reward and 0.0 <= info.reward <= 1.0
@@ -231,7 +233,7 @@ def test_an_invalid_kind_ends_the_demonstrator_with_a_reason(launch):
                       params={"task": "flipup", "kind": "sideways", "timeout": 1.0})
     assert proc.popen.wait(30.0) == 2
     log = proc.log_text()
-    assert "invalid parameter" in log and "sideways" in log and "too_little" in log, log
+    assert "cannot start" in log and "sideways" in log and "too_little" in log, log
 
 
 # -- the skeleton demonstrator ------------------------------------------------------------------
@@ -263,7 +265,7 @@ def test_the_skeleton_stream_reaches_the_teach_node_at_30_fps_and_refines_as_in_
     assert np.median(np.diff(arrivals)) == pytest.approx(1 / 30, rel=0.1)
     assert arrivals[-1] - arrivals[0] == pytest.approx(stamps[-1] - stamps[0], rel=0.1)
     refined = refine_skeleton_throw(frames, ThrowRefinement(target=target))
-    demo = read_demonstration(bag)
+    demo = read_demo_bag(bag)
     got_stamps, got = demo.select(["RShoulderPitch"])
     np.testing.assert_allclose(got_stamps, 10.0 + refined.stamps, atol=1e-6)
     np.testing.assert_allclose(got[:, 0], refined.shoulder_pitch, atol=1e-9)

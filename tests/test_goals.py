@@ -8,8 +8,8 @@ from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
 from rclpy.node import Node
 
 from lff_msgs.action import RunSession
-from lff_learner.nodes.goals import GoalSender
-from lff_learner.nodes.spinning import on_executor
+from lff_common.ros.goals import GoalSender
+from lff_common.ros.spinning import on_executor
 
 NAME = "/goal_test/run_session"
 

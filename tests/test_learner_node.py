@@ -13,10 +13,11 @@ from std_srvs.srv import Trigger
 from lff_msgs.msg import ModelStatus, TrialSummary
 from lff_msgs.srv import FitModel, QueryVelocity, UpdateModel
 from lff_learner.dataset import build_dataset
-from lff_learner.demos import load_demonstrations
+from lff_learner.demos import load_trajectories
 from lff_learner.model import fit_model
-from lff_learner.nodes.learner import STATUS_QOS
-from lff_teach.bags import DemoInfoData, JointStates, write_demonstration
+from lff_common import interfaces
+from lff_common.ros.qos import profile
+from lff_common.bags import DemoInfoData, JointStates, write_demo_bag
 
 JOINTS = ["arm/shoulder", "arm/elbow"]
 FIT = dict(k_min=1, k_max=3, restarts=2, seed=7)
@@ -42,7 +43,7 @@ def write_demo(path, duration, amplitude, failure_mode, extra_joint=True):
     info = DemoInfoData(task="test", robot="arm", joints=tuple(JOINTS), labelled=True,
                         success=False, failure_mode=failure_mode, reward=0.4,
                         demonstrator="test", kind="kinesthetic")
-    return write_demonstration(path, JointStates(names, t, positions), info)
+    return write_demo_bag(path, JointStates(names, t, positions), info)
 
 
 @pytest.fixture(scope="module")
@@ -53,7 +54,7 @@ def demo_bags(tmp_path_factory):
 
 
 def library_model(demo_bags, method="dmm"):
-    demos, joints = load_demonstrations(demo_bags, JOINTS)
+    demos, joints = load_trajectories(demo_bags, JOINTS)
     return fit_model(build_dataset(demos), joints, method, k_range=range(1, 4), n_init=2,
                      random_state=7, first_step="mean")
 
@@ -83,7 +84,7 @@ def stream_endpoints(ros):
     /joint_states publisher, each matched with the learner."""
     commands = ros.subscribe(Float64MultiArray, "/velocity_controller/commands",
                              qos_profile_sensor_data, wait_for_publishers=1)
-    summaries = ros.subscribe(TrialSummary, "/learner/trial_summary", STATUS_QOS)
+    summaries = ros.subscribe(TrialSummary, "/learner/trial_summary", profile(interfaces.STATUS_QOS))
     states = ros.publisher(JointState, "/joint_states", qos_profile_sensor_data,
                            wait_for_subscribers=1)
     return commands, summaries, states
@@ -91,7 +92,7 @@ def stream_endpoints(ros):
 
 def test_query_before_fit_says_no_model(ros, launch, tmp_path):
     srv = start_learner(launch, ros, tmp_path / "models")
-    status = ros.subscribe(ModelStatus, "/learner/status", STATUS_QOS, wait_for_publishers=1)
+    status = ros.subscribe(ModelStatus, "/learner/status", profile(interfaces.STATUS_QOS), wait_for_publishers=1)
     reply = query(ros, srv, [0.1, 0.2])
     assert not reply.ok and "no model" in reply.message
     # transient local: a late subscriber still gets the not-fitted status
@@ -122,7 +123,7 @@ def test_fit_and_query_match_the_library(ros, launch, tmp_path, demo_bags):
 
 def test_joints_default_to_the_bags_demo_info_and_fit_at_start_up(ros, launch, tmp_path,
                                                                   demo_bags):
-    status = ros.subscribe(ModelStatus, "/learner/status", STATUS_QOS)
+    status = ros.subscribe(ModelStatus, "/learner/status", profile(interfaces.STATUS_QOS))
     start_learner(launch, ros, tmp_path / "models", demo_bags=demo_bags, method="balanced")
     msg = status.wait_for(predicate=lambda m: any(s.fitted for s in m), timeout=30)[-1]
     assert msg.method == "balanced" and list(msg.joints) == JOINTS
@@ -219,7 +220,7 @@ def test_update_changes_the_model_and_checkpoint_resumes(ros, launch, tmp_path, 
 
     # A crash (SIGKILL, nothing flushed) loses nothing that was acknowledged.
     launch.kill(launch.processes[-1])
-    status = ros.subscribe(ModelStatus, "/learner/status", STATUS_QOS)
+    status = ros.subscribe(ModelStatus, "/learner/status", profile(interfaces.STATUS_QOS))
     srv = start_learner(launch, ros, model_dir)
     resumed = status.wait_for(predicate=lambda m: any(s.fitted for s in m), timeout=30)[-1]
     assert "resumed" in resumed.message

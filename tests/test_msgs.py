@@ -11,7 +11,7 @@ from lff_msgs.action import RunSession
 from lff_msgs.msg import DemoInfo, ModelStatus, Skeleton, TrialOutcome
 from lff_msgs.srv import (FitModel, LabelDemo, LabelTrial, QueryVelocity, ResetSim, StartDemo,
                           StopDemo, UpdateModel)
-from lff_teach.typestore import typestore
+from lff_common.bags.typestore import typestore
 
 
 def trial_outcome():

@@ -23,9 +23,10 @@ from rclpy.serialization import serialize_message
 from rosbags.rosbag2 import StoragePlugin, Writer
 from std_msgs.msg import String
 
-from lff_learner.nodes.learner import STATUS_QOS
+from lff_common import interfaces
+from lff_common.ros.qos import profile
 from lff_msgs.msg import ModelStatus, Skeleton, TrialOutcome
-from lff_teach.typestore import typestore
+from lff_common.bags.typestore import typestore
 
 ROOT = Path(__file__).resolve().parent.parent
 MSG_SRC = ROOT / "ros2_ws" / "src" / "lff_msgs"
@@ -72,7 +73,7 @@ def test_run_passes_ros_args_to_the_node(ros, launch):
     launch.group.start("learner2", ["ros2", "run", "lff_learner", "learner", "--ros-args",
                                     "-p", "method:=mean", "-r", "__node:=learner2"])
     ros.wait_for_node("learner2")
-    status = ros.subscribe(ModelStatus, "/learner2/status", STATUS_QOS, wait_for_publishers=1)
+    status = ros.subscribe(ModelStatus, "/learner2/status", profile(interfaces.STATUS_QOS), wait_for_publishers=1)
     assert status.wait_for(1)[0].method == "mean"
 
 
@@ -343,7 +344,7 @@ def test_interface_show_service_has_request_and_response():
 def test_interface_show_action_has_goal_result_and_feedback():
     lines = show("lff_msgs/action/RunSession", "--no-comments")
     assert lines.count("---") == 2
-    assert lines[0] == "string task" and lines[-1] == "string state"
+    assert lines[0] == "string task" and lines[-1] == "float64 peak_speed"
 
 
 @pytest.mark.parametrize("name", ["no_such_pkg/msg/Thing", "lff_msgs/msg/NoSuchThing",

@@ -14,12 +14,12 @@ from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 
 from lff_learner.dataset import build_dataset
-from lff_learner.demos import load_demonstrations
+from lff_learner.demos import load_trajectories
 from lff_learner.model import fit_model
 from lff_msgs.srv import FitModel
 from lff_sim_bridge.sim import Simulation
 from lff_sim_bridge.task import get_task
-from lff_teach.bags import read_bag, read_demonstration
+from lff_common.bags import read_bag, read_demo_bag
 from lff_teach.synthetic_skeleton import N_ACTORS, N_REPETITIONS, sparse_throws
 
 BAGS = Path(__file__).resolve().parents[1] / "bags"
@@ -56,7 +56,7 @@ def test_bags_are_shipped_and_stay_small():
 @pytest.mark.parametrize("bag", ALL_BAGS, ids=lambda p: f"{p.parent.name}/{p.name}")
 def test_every_bag_reads_with_both_readers_and_carries_its_label(bag):
     task = get_task(bag.parent.name)
-    demo = read_demonstration(bag)
+    demo = read_demo_bag(bag)
     ours = read_bag(bag).messages
     theirs = mcap_messages(bag)
     assert {t: len(m) for t, m in ours.items() if m} == {t: len(m) for t, m in theirs.items()}
@@ -79,7 +79,7 @@ def test_each_wam_task_has_one_kinesthetic_failure_of_each_kind(task_name):
     bags = bags_of(task_name)
     assert sorted(b.name for b in bags) == sorted(task.failure_modes)
     for bag in bags:
-        demo = read_demonstration(bag)
+        demo = read_demo_bag(bag)
         assert (demo.info.success, demo.info.failure_mode) == (False, bag.name)
         assert demo.info.kind == "kinesthetic" and demo.info.demonstrator.startswith("scripted")
         # the arm as the sim reports it: every joint, every control period, from the start
@@ -102,7 +102,7 @@ def test_the_nao_throws_are_the_usable_ones_labelled_by_their_execution():
     sim = Simulation(task.robot, task)
     verdicts = []
     for bag in bags:
-        demo = read_demonstration(bag)
+        demo = read_demo_bag(bag)
         assert demo.info.kind == "skeleton" and demo.info.robot == "nao"
         assert len(demo.skeleton) > 0  # the raw frames are kept
         stamps, positions = demo.select([task.joint])
@@ -130,7 +130,7 @@ def test_the_nao_throws_are_the_usable_ones_labelled_by_their_execution():
                                                 ("nao_basket", ("dmm", "mean"))])
 def test_the_learner_library_fits_each_tasks_bags(task_name, methods):
     task = get_task(task_name)
-    demos, joints = load_demonstrations(bags_of(task_name))
+    demos, joints = load_trajectories(bags_of(task_name))
     assert joints == (task.joint,)
     dataset = build_dataset(demos)
     towards_the_end = np.sign(task.end_position - task.start_position)

@@ -19,7 +19,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data
@@ -31,15 +30,15 @@ from std_srvs.srv import SetBool
 from lff_msgs.msg import TrialOutcome
 from lff_msgs.srv import ResetSim
 from lff_sim_bridge import task as task_module
-from lff_sim_bridge.nodes.bridge import Phase, SimBridge
-from lff_sim_bridge.nodes.sim import OUTCOME_QOS, OUTCOME_TOPIC
-from lff_sim_bridge.nodes.sim_config import PARAMETERS, SimConfig
+from lff_sim_bridge.bridge import Phase, SimBridge
+from lff_common import interfaces
+from lff_common.ros.qos import profile
+from lff_sim_bridge.config import PARAMETERS
 from lff_sim_bridge.robot import load_robot
 from lff_sim_bridge.task import Outcome, Task, register_task
 
 PERIOD_NS = 2_000_000  # one control period at the default 500 Hz [ns]
 WAM = load_robot("wam")
-SIM_YAML = Path(__file__).parents[1] / "ros2_ws/src/lff_sim_bridge/config/sim.yaml"
 
 
 def stamp_ns(msg) -> int:
@@ -86,7 +85,7 @@ class SimClient:
                   "command_topic": f"/{name}/commands", **params}
         self.proc = launch.run("lff_sim_bridge", "sim", name=name, params=params, remaps={
             "__node": name, "/joint_states": f"/{name}/joint_states",
-            "/clock": f"/{name}/clock", OUTCOME_TOPIC: f"/{name}/trial_outcome"},
+            "/clock": f"/{name}/clock", interfaces.TRIAL_OUTCOME: f"/{name}/trial_outcome"},
             wait_node=name)
         # The control loop gets a node and a single-threaded executor of its own: with the
         # harness's multi-threaded executor, one of two callbacks ready at once waited up to
@@ -351,7 +350,7 @@ def test_invalid_parameters_stop_the_node_with_a_reason(launch, params, words):
 
 def test_flipup_trial_outcome_is_published_once_with_label_source_auto(sim):
     node = sim("sim_outcome", task="flipup")
-    outcomes = node.subscribe(TrialOutcome, "trial_outcome", OUTCOME_QOS)
+    outcomes = node.subscribe(TrialOutcome, "trial_outcome", profile(interfaces.OUTCOME_QOS))
     before = node.latest()
     reply = node.reset(trial_id=5, seed=3)
     assert reply.ok, reply.message
@@ -368,13 +367,6 @@ def test_flipup_trial_outcome_is_published_once_with_label_source_auto(sim):
     duration = outcome.duration.sec * 1_000_000_000 + outcome.duration.nanosec
     assert duration == stamp_ns(outcome) - stamp_ns(start)
     assert stamp_ns(outcome) in {stamp_ns(s) for s in node.states.messages}
-
-
-# -- the shipped defaults ------------------------------------------------------------------------
-
-def test_sim_yaml_holds_the_declared_defaults():
-    params = yaml.safe_load(SIM_YAML.read_text())["sim_bridge"]["ros__parameters"]
-    assert params == {name: spec.default for name, spec in PARAMETERS.items()}
 
 
 # -- SimBridge in-process, with a task ---------------------------------------------------------
@@ -419,7 +411,7 @@ def bridge(monkeypatch):
 
     def make(**params) -> SimBridge:
         states, ends = [], []
-        b = SimBridge(SimConfig.from_parameters({"task": TimerTask.name,
+        b = SimBridge(PARAMETERS.config({"task": TimerTask.name,
                                                  "lockstep_timeout": 30.0, **params}),
                       lambda stamp, s: states.append((stamp, s.position.copy())), ends.append,
                       logging.getLogger("test_bridge"))

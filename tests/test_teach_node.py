@@ -19,15 +19,16 @@ from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 from sensor_msgs.msg import JointState
 
-from lff_learner.processes import ros2_run
+from lff_common.processes import ros2_run
 from lff_msgs.msg import Skeleton
 from lff_msgs.srv import LabelDemo, StartDemo, StopDemo
-from lff_teach.bags import (DEMO_INFO_TOPIC, JOINT_STATES_TOPIC, PARTIAL_SUFFIX, SKELETON_TOPIC,
-                            BagError, read_bag, read_demonstration)
-from lff_teach.nodes.teach_prompt import Command, parse_command
-from lff_teach.nodes.teach_session import NAO_ARM_JOINTS, nao_arm_angles, new_bag_path
+from lff_common.bags import (DEMO_INFO_TOPIC, JOINT_STATES_TOPIC, PARTIAL_SUFFIX, SKELETON_TOPIC,
+                            BagError, read_bag, read_demo_bag)
+from lff_teach.teach_prompt import Command, parse_command
+from lff_teach.teach_session import NAO_ARM_JOINTS, nao_arm_angles, new_bag_path
 from lff_teach.refinement import NAO_RIGHT_ARM_LIMITS, refine_skeleton_throw
-from lff_teach.skeleton import SkeletonFrame, track_right_arm
+from lff_common.bags import SkeletonFrame
+from lff_teach.skeleton import track_right_arm
 from lff_teach.synthetic_skeleton import sparse_throws, throw_over_head
 
 JOINTS = ["wam/base_yaw_joint", "wam/shoulder_pitch_joint", "wam/wrist_pitch_joint"]
@@ -156,7 +157,7 @@ def sample_indices(stamps):
 
 def check_recorded_states(path, samples, joints):
     """The bag holds a gap-free run of the published samples, read alike by both readers."""
-    demo = read_demonstration(path)
+    demo = read_demo_bag(path)
     stamps, positions = demo.select(joints)
     k = sample_indices(stamps)
     assert len(k) == samples >= 100
@@ -204,13 +205,13 @@ def test_kinesthetic_take_round_trip_and_relabel(ros, launch, states, tmp_path):
 
     relabel = teach.label(success=True, reward=1.0)  # empty bag_path: the last bag
     assert relabel.ok, relabel.message
-    info = read_demonstration(path).info
+    info = read_demo_bag(path).info
     assert (info.labelled, info.success, info.failure_mode, info.reward) == (True, True, "", 1.0)
     assert info.note == "too soft"
     check_recorded_states(path, reply.samples, CHOSEN)
     bad = teach.label(success=True, failure_mode="too_much")
     assert not bad.ok and "failure_mode" in bad.message
-    assert read_demonstration(path).info == info
+    assert read_demo_bag(path).info == info
 
 
 def teach_ctl(node, *args):
@@ -237,7 +238,7 @@ def test_teach_ctl_from_the_shell(ros, launch, states, tmp_path):
 
     label = teach_ctl(teach.name, "label", "--success", "--bag", str(path), "--note", "redone")
     assert label.returncode == 0, label.stdout + label.stderr
-    info = read_demonstration(path).info
+    info = read_demo_bag(path).info
     assert (info.success, info.failure_mode, info.note) == (True, "", "redone")
     assert math.isnan(info.reward)
     again = teach_ctl(teach.name, "stop")
@@ -275,16 +276,16 @@ def test_bad_requests_keep_the_node_up_and_leave_no_bag(ros, launch, states, tmp
     assert unwritable.proc.running() and teach.proc.running()
 
 
-def test_invalid_parameters_end_the_node_with_status_1(ros, launch, tmp_path):
-    cases = {"mode": ({"mode": "mocap"}, "mode must be one of 'kinesthetic', 'skeleton'"),
+def test_invalid_parameters_end_the_node_with_status_2(ros, launch, tmp_path):
+    cases = {"mode": ({"mode": "mocap"}, "mode must be one of kinesthetic, skeleton"),
              "angles": ({"start_angle": 0.4}, "end_angle < start_angle"),
              "type": ({"interactive": "yes"}, "interactive")}
     procs = {case: launch.run("lff_teach", "teach", name=unique(case), params=params)
              for case, (params, _) in cases.items()}
     for case, (_, expected) in cases.items():
         ros.wait_until(lambda: not procs[case].running(), 30.0, f"teach ({case}) to exit")
-        assert procs[case].poll() == 1
-        assert "invalid parameter" in procs[case].log_text()
+        assert procs[case].poll() == 2
+        assert "cannot start" in procs[case].log_text()
         assert expected in procs[case].log_text()
 
 
@@ -298,7 +299,7 @@ def test_a_killed_recording_leaves_no_complete_looking_bag(ros, launch, states, 
     assert [p.name for p in teach.output_dir.iterdir()] == [path.name + PARTIAL_SUFFIX]
     assert not (path.with_name(path.name + PARTIAL_SUFFIX) / "metadata.yaml").exists()
     with pytest.raises(BagError, match="does not exist"):
-        read_demonstration(path)
+        read_demo_bag(path)
 
 
 def stamped(frames, base=100.0):
@@ -371,7 +372,7 @@ def test_skeleton_throw_is_mapped_refined_and_recorded(ros, launch, tmp_path):
     bend = math.acos(np.dot(upper, fore) / np.linalg.norm(upper) / np.linalg.norm(fore))
     assert shown[0].position[3] == pytest.approx(bend, abs=1e-9)
 
-    demo = read_demonstration(reply.bag_path)
+    demo = read_demo_bag(reply.bag_path)
     lower, upper_limit = NAO_RIGHT_ARM_LIMITS["RShoulderPitch"]
     stamps, pitch = demo.select(["RShoulderPitch"])
     assert demo.joint_states.names == ["RShoulderPitch"] and len(stamps) == reply.samples
@@ -400,7 +401,7 @@ def test_skeleton_throw_is_mapped_refined_and_recorded(ros, launch, tmp_path):
     refused = teach.stop()
     assert not refused.ok and "too sparse" in refused.message
     with pytest.raises(BagError, match=f"no messages on {JOINT_STATES_TOPIC}"):
-        read_demonstration(refused.bag_path)
+        read_demo_bag(refused.bag_path)
     contents = read_bag(refused.bag_path)
     assert len(contents.messages[SKELETON_TOPIC]) == len(rejected)
     (_, note), = contents.messages[DEMO_INFO_TOPIC]
@@ -460,7 +461,7 @@ def test_interactive_prompt(ros, states, tmp_path):
         (path,) = (tmp_path / "demos").iterdir()
         assert str(path) in stopped
         node.send("l success", "labelled")
-        assert read_demonstration(path).info.success
+        assert read_demo_bag(path).info.success
         node.send("q", "")
         assert node.proc.wait(20) == 0
     finally:

@@ -8,8 +8,9 @@ import pytest
 from lff_msgs.action import RunSession
 from lff_msgs.msg import TrialOutcome
 from lff_msgs.srv import LabelTrial
-from lff_learner.nodes.learner import STATUS_QOS
-from lff_learner.nodes.goals import GoalSender
+from lff_common import interfaces
+from lff_common.ros.qos import profile
+from lff_common.ros.goals import GoalSender
 from lff_learner.session import SessionDirectory, read_trial
 
 
@@ -69,7 +70,7 @@ def test_mean_baseline_keeps_failing(ros, launch, tmp_path, flipup_demo_bags):
 
 def test_human_labels_drive_the_session(ros, launch, tmp_path, flipup_demo_bags):
     start_nodes(launch, tmp_path / "s")
-    pending = ros.subscribe(TrialOutcome, "/trial_manager/pending_label", STATUS_QOS,
+    pending = ros.subscribe(TrialOutcome, "/trial_manager/pending_label", profile(interfaces.STATUS_QOS),
                             wait_for_publishers=1)
     labels = ros.client(LabelTrial, "/trial_manager/label_trial")
     session = Session(ros)

@@ -7,7 +7,7 @@ Usage (after ``source env.sh``)::
     python tools/make_bags.py --force         # replaces them
     python tools/make_bags.py --tasks flipup --out /tmp/bags
 
-What it does, every node a process of its own (``ros2 run``, lff_learner.processes) in a DDS
+What it does, every node a process of its own (``ros2 run``, lff_common.processes) in a DDS
 domain of its own (``--domain``; the loopback settings of env.sh):
 
 1. WAM kinesthetic demonstrations, for ``flipup`` and ``basket``, one per failure mode: a fresh
@@ -80,7 +80,7 @@ class Runner:
         self.runs = 0
 
     def group(self):
-        from lff_learner.processes import ProcessGroup
+        from lff_common.processes import ProcessGroup
 
         self.runs += 1
         return ProcessGroup(log_dir=self.work / "logs" / f"{self.runs:03d}", env=self.env)
@@ -88,7 +88,7 @@ class Runner:
 
 def wam_demonstration(runner: Runner, task_name: str, kind: str, destination: Path) -> str:
     """One kinesthetic demonstration aiming at ``kind`` into ``destination``; what happened."""
-    from lff_learner.processes import ros2_run
+    from lff_common.processes import ros2_run
     from lff_sim_bridge.task import get_task
 
     task = get_task(task_name)
@@ -134,7 +134,7 @@ def stream_throws(runner: Runner, output: Path, throws: list[tuple[int, int]],
                   every: bool) -> None:
     """Stream (actor, repetition) throws (1-based) into takes under ``output``: one skeleton
     demonstrator for all 36 when ``every``, else one per throw."""
-    from lff_learner.processes import ros2_run
+    from lff_common.processes import ros2_run
     from lff_sim_bridge.task import get_task
 
     task = get_task("nao_basket")
@@ -158,7 +158,7 @@ def stream_throws(runner: Runner, output: Path, throws: list[tuple[int, int]],
 
 def throw_of(bag: Path) -> tuple[int, int]:
     """(actor, repetition), 1-based, from the DemoInfo note the skeleton demonstrator wrote."""
-    from lff_teach.bags import read_bag
+    from lff_common.bags import read_bag
 
     (_, info), = read_bag(bag).messages["/lff/demo_info"]
     found = re.search(r"actor (\d+) repetition (\d+)", info.note)
@@ -171,7 +171,7 @@ def nao_throws(runner: Runner, destination: Path) -> list[str]:
     """The 36 throws into ``destination/actorNN_repR``, labelled by the NAO's execution."""
     from lff_sim_bridge.sim import Simulation
     from lff_sim_bridge.task import get_task
-    from lff_teach.bags import read_bag, read_demonstration, rewrite_demo_info
+    from lff_common.bags import read_bag, read_demo_bag, rewrite_demo_info
     from lff_teach.synthetic_skeleton import N_ACTORS, N_REPETITIONS, throw_over_head
     from lff_teach.replay import replay
 
@@ -202,7 +202,7 @@ def nao_throws(runner: Runner, destination: Path) -> list[str]:
             (_, info), = contents["/lff/demo_info"]
             lines.append(f"{name}: not shipped: {info.note}")
             continue
-        demo = read_demonstration(bag)
+        demo = read_demo_bag(bag)
         stamps, positions = demo.select([task.joint])
         outcome = replay(sim, stamps, positions[:, 0])
         verdict = "success" if outcome.success else f"failure ({outcome.failure_mode})"

@@ -406,7 +406,7 @@ def cmd_interface_show(args: argparse.Namespace) -> int:
 # --- bags -----------------------------------------------------------------------------------
 
 def cmd_bag_info(args: argparse.Namespace) -> int | str:
-    from lff_teach.bag_info import bag_info
+    from lff_common.bags.info import bag_info
 
     try:
         print(bag_info(args.bag_path))
@@ -420,7 +420,7 @@ def bag_play_run_args(args: argparse.Namespace) -> list[str]:
 
     ``topics`` is left out when none are given (rcl cannot type an empty list): all topics play.
     """
-    from lff_learner.processes import ros_args
+    from lff_common.processes import ros_args
 
     params: dict[str, Any] = {"bag": args.bag_path, "rate": args.rate, "loop": args.loop}
     if args.topics:

@@ -11,14 +11,12 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>lff_msgs</exec_depend>
-  <exec_depend>lff_teach</exec_depend>
-  <!-- the demo starts the sim and asks its task registry for the task's robot -->
+  <exec_depend>lff_common</exec_depend>
+  <!-- in-process sessions run its Simulation; the demo asks its task registry for the robot -->
   <exec_depend>lff_sim_bridge</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
-  <exec_depend>action_msgs</exec_depend>
-  <exec_depend>unique_identifier_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

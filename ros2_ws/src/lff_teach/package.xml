@@ -3,14 +3,15 @@
 <package format="3">
   <name>lff_teach</name>
   <version>0.1.0</version>
-  <description>Demonstrations: kinesthetic and skeleton recording into MCAP rosbag2 bags, bag
-    reading and writing, skeleton-to-NAO mapping (a ROS-free core), the teach node, scripted
+  <description>Demonstrations: kinesthetic and skeleton recording into MCAP rosbag2 bags,
+    skeleton-to-NAO mapping and refinement (a ROS-free core), the teach node, scripted
     demonstrators and a bag player.</description>
   <maintainer email="maintainers@lff-robotics.org">LfF maintainers</maintainer>
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>lff_msgs</exec_depend>
+  <exec_depend>lff_common</exec_depend>
   <!-- the demonstrators and the replay use the task API and the Simulation -->
   <exec_depend>lff_sim_bridge</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>

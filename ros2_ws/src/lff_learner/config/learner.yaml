@@ -1,29 +1,64 @@
-# Parameters of the learner node (`ros2 run lff_learner learner --ros-args --params-file
-# $(ros2 pkg prefix lff_learner)/share/lff_learner/config/learner.yaml`), set to their defaults.
-# Each is described in lff_learner/nodes/learner.py (PARAMETERS) and `ros2 param describe`.
-learner:
+# Parameters of `ros2 run lff_learner learner` (node learner), at their
+# defaults. Generated from the node's parameter table by tools/param_files.py.
+#   ros2 run lff_learner learner --ros-args --params-file $(ros2 pkg prefix lff_learner)/share/lff_learner/config/learner.yaml
+# An empty list means "the default" that the description gives.
+/**:
   ros__parameters:
-    # joints: [wam/shoulder_pitch_joint]   # empty (default): the first bag's DemoInfo.joints
-    method: dmm                  # dmm | mean | balanced
+    # joint names, the order of state and command vectors; empty: the first demonstration bag's
+    # DemoInfo.joints
+    joints: []
+    # velocity policy (one of: dmm, mean, balanced)
+    method: dmm
+    # sensor_msgs/JointState input (sensor-data QoS)
     state_topic: /joint_states
+    # std_msgs/Float64MultiArray velocity output, `joints` order [rad/s]
     command_topic: /velocity_controller/commands
+    # smallest number of Gaussian components tried by BIC
     k_min: 1
+    # largest number of Gaussian components tried by BIC
     k_max: 8
+    # K-means/EM restarts per K
     restarts: 5
-    reg_covar: 0.0               # covariance floor (fraction of each standardised variance); 0: dmm 0.2, mean/balanced 1e-6
+    # covariance floor of every component, a fraction of each standardised dimension's variance; 0:
+    # the method's default (dmm 0.2, mean and balanced 1e-6, lff_learner.model.DEFAULT_REG_COVAR)
+    reg_covar: 0.0
+    # seed of fits, updates and the DMM's random first steps
     seed: 0
-    lambda_max: 3.0              # maximum donut width [conditional standard deviations]
-    exploration_norm: max_eig    # max_eig | frobenius | trace
-    optimizer: bfgs              # bfgs (Start Check + Multi-way search) | gradient
-    first_step: random           # random (000) | mean (001)
-    multiway: first              # first | always | never
-    alpha: 0.5                   # Balanced Mean mixing ratio
-    rest_speed: 0.05             # [rad/s] rest trimmed at the start and end of demonstrations
-    smoothing: 0.0               # [s] moving average before differencing
-    # demo_bags: [bags/flipup/too_little, bags/flipup/too_much]   # fitted at start-up
+    # maximum donut width lambda* [conditional standard deviations]
+    lambda_max: 3.0
+    # norm of the conditional variance behind the exploration eps (one of: max_eig, frobenius,
+    # trace)
+    exploration_norm: max_eig
+    # DMM maximiser: bfgs (with Start Check and Multi-way search, [MRM13]) or gradient (plain
+    # gradient ascent, [GB12]) (one of: bfgs, gradient)
+    optimizer: bfgs
+    # first velocity of a trajectory: random (a draw from the conditional GMM, [GB12] Algorithm 1)
+    # or mean (the GMR mean, [GB11]) (one of: mean, random)
+    first_step: random
+    # when Multi-way search runs (one of: first, always, never)
+    multiway: first
+    # Balanced Mean mixing ratio (weight of the first class, classes sorted)
+    alpha: 0.5
+    # samples slower than this at a demonstration's start and end are rest, trimmed before fitting
+    # [rad/s]
+    rest_speed: 0.05
+    # moving-average window applied to positions before differencing [s]
+    smoothing: 0.0
+    # demonstration bags fitted at start-up (unless a checkpoint is resumed)
+    demo_bags: []
+    # fit at start-up weighting each point by its demonstration's reward ([GB12] Sect. 4.3)
     reward_weighted: false
+    # checkpoint directory: every fit and update is saved here; the newest is resumed at start-up;
+    # empty: no checkpoints
     model_dir: ~/.ros/lff_learner/models
+    # publish one command per joint state while a trial is active
     stream: true
-    min_speed: 0.05              # [rad/s] a trial's stream ends once the command stays slower ...
-    settle_time: 0.2             # [s] ... for this long, or at 1.5 x the longest demonstration
-    auto_stop: true              # false: stream until ~/stop_trial
+    # a trial's stream ends once the commanded speed stays below this (after having been faster than
+    # twice this) [rad/s]
+    min_speed: 0.05
+    # ... for this long; the stream also ends 1.5 x the longest demonstration after its first
+    # command ([GB11]) [s]
+    settle_time: 0.2
+    # end a trial's stream by the min_speed / settle_time / 1.5 x rule; false: stream until
+    # ~/stop_trial (an outside controller decides)
+    auto_stop: true

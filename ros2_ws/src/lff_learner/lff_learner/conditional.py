@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .validation import as_finite_array
+from lff_common import validation
 
 LOG_2PI = float(np.log(2.0 * np.pi))
 
@@ -144,7 +144,7 @@ class GaussianConditioner:
 
     def __call__(self, x: object) -> ConditionalMixture:
         """The conditional mixture at input ``x`` of shape (a,) or (M, a)."""
-        x = as_finite_array(x, "x")
+        x = validation.float_array(x, "x")
         if x.ndim not in (1, 2) or x.shape[-1] != self.n_in:
             raise ValueError(f"x must have shape ({self.n_in},) or (M, {self.n_in}), "
                              f"got {x.shape}")

@@ -18,14 +18,14 @@ from typing import Sequence
 
 import numpy as np
 
-from .validation import as_finite_array, check_positive
+from lff_common import validation
 
 REST_SPEED = 0.05    # [rad/s] slower than this counts as rest; about the noise of a 500 Hz encoder
 SMOOTHING = 0.0      # [s] no smoothing: 001 uses the raw single-step difference
 
 
 @dataclass(frozen=True)
-class Demonstration:
+class Trajectory:
     """One recorded attempt.
 
     Attributes
@@ -85,9 +85,9 @@ class Dataset:
 def check_stamps(stamps_or_dt: object, n_samples: int, name: str) -> np.ndarray:
     """(T,) strictly increasing stamps [s], from stamps or from a sample period ``dt`` > 0."""
     if np.ndim(stamps_or_dt) == 0:
-        dt = check_positive(stamps_or_dt, f"{name} dt")
+        dt = validation.positive(stamps_or_dt, f"{name} dt")
         return np.arange(n_samples) * dt
-    stamps = as_finite_array(stamps_or_dt, f"{name} stamps", shape=(n_samples,))
+    stamps = validation.float_array(stamps_or_dt, f"{name} stamps", shape=(n_samples,))
     steps = np.diff(stamps)
     if (steps <= 0).any():
         i = int(np.flatnonzero(steps <= 0)[0])
@@ -141,12 +141,12 @@ def trajectory_points(positions: object, stamps_or_dt: object, *, smoothing: flo
     points : (n, 2D) rows [xi_t, xidot_t], n >= 2
     duration : time from the first kept sample to the end of the last kept step [s]
     """
-    positions = as_finite_array(positions, f"{name} positions", ndim=2)
+    positions = validation.float_array(positions, f"{name} positions", ndim=2)
     if len(positions) < 3:
         raise ValueError(f"{name} positions must hold at least 3 samples, got {len(positions)}")
     stamps = check_stamps(stamps_or_dt, len(positions), name)
-    check_positive(smoothing, "smoothing", allow_zero=True)
-    check_positive(rest_speed, "rest_speed", allow_zero=True)
+    validation.positive(smoothing, "smoothing", allow_zero=True)
+    validation.positive(rest_speed, "rest_speed", allow_zero=True)
     smoothed = smooth_positions(positions, stamps, smoothing)
     velocities = np.diff(smoothed, axis=0) / np.diff(stamps)[:, None]
     moving = np.flatnonzero(np.linalg.norm(velocities, axis=1) >= rest_speed)
@@ -158,7 +158,7 @@ def trajectory_points(positions: object, stamps_or_dt: object, *, smoothing: flo
     return points, float(stamps[last + 1] - stamps[first])
 
 
-def build_dataset(demos: Sequence[Demonstration], *, smoothing: float = SMOOTHING,
+def build_dataset(demos: Sequence[Trajectory], *, smoothing: float = SMOOTHING,
                   rest_speed: float = REST_SPEED, weights: object = None) -> Dataset:
     """The state-velocity dataset of several demonstrations.
 
@@ -183,14 +183,14 @@ def build_dataset(demos: Sequence[Demonstration], *, smoothing: float = SMOOTHIN
     if weights is None:
         demo_weights = np.ones(len(demos))
     else:
-        demo_weights = as_finite_array(weights, "weights", shape=(len(demos),))
+        demo_weights = validation.float_array(weights, "weights", shape=(len(demos),))
         if (demo_weights < 0).any() or not demo_weights.sum() > 0:
             raise ValueError("weights must be non-negative and not all zero")
     names = tuple(d.name or f"demonstration {i}" for i, d in enumerate(demos))
     parts, durations, periods, starts = [], [], [], []
     for demo, name in zip(demos, names):
-        if not isinstance(demo, Demonstration):
-            raise ValueError(f"{name} must be a Demonstration, got {type(demo).__name__}")
+        if not isinstance(demo, Trajectory):
+            raise ValueError(f"{name} must be a Trajectory, got {type(demo).__name__}")
         reward = float(demo.reward)
         if not (math.isnan(reward) or 0.0 <= reward <= 1.0):
             raise ValueError(f"{name} reward must be in [0, 1] or NaN (unknown), got {reward!r}")

@@ -1,6 +1,6 @@
-"""Demonstration and trial bags as the learner's :class:`~lff_learner.dataset.Demonstration`.
+"""Trajectory and trial bags as the learner's :class:`~lff_learner.dataset.Trajectory`.
 
-The glue between the bag store (lff_teach.bags) and the learning library: the label, failure mode
+The glue between the bag store (lff_common.bags) and the learning library: the label, failure mode
 and reward come from the bag's /lff/demo_info message, the positions of the requested joints
 from its /joint_states. A trial bag's motion ends with its verdict: joint states stamped after
 its /lff/trial_outcome (the sim time the task decided) are left out, so a trial learns the same
@@ -12,13 +12,13 @@ from os import PathLike
 from pathlib import Path
 from typing import Sequence
 
-from lff_teach.bags import TRIAL_OUTCOME_TOPIC, BagError, read_demonstration, trial_outcome_data
+from lff_common.bags import TRIAL_OUTCOME_TOPIC, BagError, read_demo_bag, trial_outcome_data
 
-from .dataset import Demonstration
+from .dataset import Trajectory
 
 
-def load_demonstration(path: str | PathLike[str], joints: Sequence[str] | None = None
-                       ) -> tuple[Demonstration, tuple[str, ...]]:
+def load_trajectory(path: str | PathLike[str], joints: Sequence[str] | None = None
+                       ) -> tuple[Trajectory, tuple[str, ...]]:
     """Read one bag.
 
     Parameters
@@ -37,7 +37,7 @@ def load_demonstration(path: str | PathLike[str], joints: Sequence[str] | None =
         the bag is missing, empty or corrupt, has no /lff/demo_info, or lacks a joint; the
         message names the file and the reason
     """
-    bag = read_demonstration(path)
+    bag = read_demo_bag(path)
     if bag.info is None:
         raise BagError(Path(path), "no /lff/demo_info message: the bag carries no label")
     if joints is None or len(joints) == 0:
@@ -51,21 +51,21 @@ def load_demonstration(path: str | PathLike[str], joints: Sequence[str] | None =
         if decided > 0.0:
             keep = stamps <= decided + 1e-9
             stamps, positions = stamps[keep], positions[keep]
-    demo = Demonstration(positions=positions, stamps=stamps, success=bag.info.success,
+    demo = Trajectory(positions=positions, stamps=stamps, success=bag.info.success,
                          failure_mode=bag.info.failure_mode, reward=bag.info.reward,
                          name=str(bag.path))
     return demo, tuple(joints)
 
 
-def load_demonstrations(paths: Sequence[str | PathLike[str]],
+def load_trajectories(paths: Sequence[str | PathLike[str]],
                         joints: Sequence[str] | None = None
-                        ) -> tuple[list[Demonstration], tuple[str, ...]]:
+                        ) -> tuple[list[Trajectory], tuple[str, ...]]:
     """Read several bags with the same joints (the first bag's DemoInfo.joints when None).
 
     Raises
     ------
     BagError
-        as :func:`load_demonstration`, for the first bag that fails
+        as :func:`load_trajectory`, for the first bag that fails
     ValueError
         ``paths`` is empty
     """
@@ -73,6 +73,6 @@ def load_demonstrations(paths: Sequence[str | PathLike[str]],
         raise ValueError("no bags given: name at least one demonstration bag")
     demos = []
     for path in paths:
-        demo, joints = load_demonstration(path, joints)
+        demo, joints = load_trajectory(path, joints)
         demos.append(demo)
     return demos, tuple(joints)

@@ -15,7 +15,7 @@ import numpy as np
 
 from .conditional import LOG_2PI
 from .donut import GAMMA, LAMBDA_MAX, DonutFamily
-from .validation import as_finite_array, check_choice
+from lff_common import validation
 
 EXPLORATION_NORMS = ("max_eig", "frobenius", "trace")
 
@@ -37,7 +37,7 @@ def exploration(variance: np.ndarray, norm: str = "max_eig") -> float:
     elif norm == "trace":
         size = float(np.trace(variance))
     else:
-        check_choice(norm, "exploration_norm", EXPLORATION_NORMS)
+        validation.choice(norm, "exploration_norm", EXPLORATION_NORMS)
     # Rounding can leave a PSD matrix a hair below zero.
     size = max(size, 0.0)
     return size / (1.0 + size)
@@ -79,10 +79,10 @@ class DonutMixture:
                         gamma: float = GAMMA, lambda_max: float = LAMBDA_MAX) -> "DonutMixture":
         """The DMM with component weights (K,), centres (K, D), covariances (K, D, D) and
         exploration eps in [0, 1]."""
-        weights = as_finite_array(weights, "weights", ndim=1)
-        means = as_finite_array(means, "means", shape=(len(weights), None))
+        weights = validation.float_array(weights, "weights", ndim=1)
+        means = validation.float_array(means, "means", shape=(len(weights), None))
         d = means.shape[1]
-        covariances = as_finite_array(covariances, "covariances", shape=(len(weights), d, d))
+        covariances = validation.float_array(covariances, "covariances", shape=(len(weights), d, d))
         if (weights <= 0).any():
             raise ValueError("weights must be positive")
         if not 0.0 <= float(eps) <= 1.0:
@@ -110,5 +110,5 @@ class DonutMixture:
 
     def log_density(self, Z: object) -> np.ndarray:
         """log P_DMM at velocities ``Z`` of shape (S, D): (S,)."""
-        Z = as_finite_array(Z, "Z", shape=(None, self.means.shape[1]))
+        Z = validation.float_array(Z, "Z", shape=(None, self.means.shape[1]))
         return self.log_density_and_grad(Z)[0]

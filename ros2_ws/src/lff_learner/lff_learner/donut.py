@@ -22,7 +22,7 @@ import math
 import numpy as np
 
 from .conditional import LOG_2PI
-from .validation import as_finite_array, check_count, check_positive
+from lff_common import validation
 
 GAMMA = 2.0
 LAMBDA_MAX = 3.0
@@ -41,11 +41,11 @@ class DonutFamily:
     """
 
     def __init__(self, n_dims: int, gamma: float = GAMMA, lambda_max: float = LAMBDA_MAX) -> None:
-        self.n_dims = check_count(n_dims, "n_dims")
-        self.gamma = check_positive(gamma, "gamma")
+        self.n_dims = validation.count(n_dims, "n_dims", minimum=1)
+        self.gamma = validation.positive(gamma, "gamma")
         if self.gamma <= 1.0:
             raise ValueError(f"gamma must be > 1, got {gamma!r}")
-        self.lambda_max = check_positive(lambda_max, "lambda_max")
+        self.lambda_max = validation.positive(lambda_max, "lambda_max")
         d, g = float(self.n_dims), self.gamma
         c = (g - 1.0) / g
         r_b0 = (g * c ** (d / (d + 2.0)) - (g - 1.0)) ** (-1.0 / d)
@@ -107,10 +107,10 @@ def donut_width(n_dims: int, r_a: float, r_b: float, gamma: float = GAMMA) -> fl
 
 
 def _whiten(x: object, mean: object, cov: object) -> tuple[np.ndarray, np.ndarray, float, int]:
-    mean = as_finite_array(mean, "mean", ndim=1)
+    mean = validation.float_array(mean, "mean", ndim=1)
     d = len(mean)
-    cov = as_finite_array(cov, "cov", shape=(d, d))
-    x = as_finite_array(x, "x")
+    cov = validation.float_array(cov, "cov", shape=(d, d))
+    x = validation.float_array(x, "x")
     if x.ndim == 0 or x.shape[-1] != d:
         raise ValueError(f"x must have shape (..., {d}), got {x.shape}")
     try:

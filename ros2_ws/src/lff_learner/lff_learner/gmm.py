@@ -16,8 +16,7 @@ import numpy as np
 from .conditional import LOG_2PI, ConditionalMixture, GaussianConditioner
 from .kmeans import weighted_kmeans
 from .scaling import weighted_mean_std
-from .validation import (RandomState, as_finite_array, check_count, check_positive,
-                         check_random_state, check_sample_weight)
+from lff_common import validation
 
 # Added to every component's mass in the M-step so an emptied component keeps finite parameters.
 _MIN_MASS = 10.0 * np.finfo(float).eps
@@ -64,7 +63,7 @@ class GaussianMixture:
 
     def __init__(self, n_components: int = 1, *, reg_covar: float = 1e-6, tol: float = 1e-3,
                  max_iter: int = 100, n_init: int = 1, init: "str | GaussianMixture" = "kmeans",
-                 random_state: RandomState = None) -> None:
+                 random_state: validation.RandomState = None) -> None:
         self.n_components = n_components
         self.reg_covar = reg_covar
         self.tol = tol
@@ -92,11 +91,11 @@ class GaussianMixture:
         covariances : (K, d, d) symmetric positive definite
         **params : hyper-parameters as for ``__init__`` (K is taken from ``weights``)
         """
-        weights = as_finite_array(weights, "weights", ndim=1)
+        weights = validation.float_array(weights, "weights", ndim=1)
         k = len(weights)
-        means = as_finite_array(means, "means", shape=(k, None))
+        means = validation.float_array(means, "means", shape=(k, None))
         d = means.shape[1]
-        covariances = as_finite_array(covariances, "covariances", shape=(k, d, d))
+        covariances = validation.float_array(covariances, "covariances", shape=(k, d, d))
         if (weights <= 0).any() or abs(weights.sum() - 1.0) > 1e-8:
             raise ValueError("weights must be positive and sum to 1")
         if not np.allclose(covariances, np.swapaxes(covariances, 1, 2), rtol=1e-10, atol=1e-14):
@@ -129,12 +128,12 @@ class GaussianMixture:
             Non-finite data, bad shapes or weights, a constant dimension, fewer points of
             positive weight than free parameters, or bad hyper-parameters.
         """
-        X = as_finite_array(X, "X", ndim=2)
-        weights = check_sample_weight(sample_weight, len(X))
-        k = check_count(self.n_components, "n_components")
-        check_positive(self.reg_covar, "reg_covar", allow_zero=True)
-        check_positive(self.tol, "tol", allow_zero=True)
-        check_count(self.max_iter, "max_iter")
+        X = validation.float_array(X, "X", ndim=2)
+        weights = validation.sample_weight(sample_weight, len(X))
+        k = validation.count(self.n_components, "n_components", minimum=1)
+        validation.positive(self.reg_covar, "reg_covar", allow_zero=True)
+        validation.positive(self.tol, "tol", allow_zero=True)
+        validation.count(self.max_iter, "max_iter", minimum=1)
         n_points, d = int((weights > 0).sum()), X.shape[1]
         needed = n_parameters(k, d)
         if n_points < needed:
@@ -170,8 +169,8 @@ class GaussianMixture:
         if self.init != "kmeans":
             raise ValueError("init must be 'kmeans' or a fitted GaussianMixture, "
                              f"got {self.init!r}")
-        n_init = check_count(self.n_init, "n_init")
-        rng = check_random_state(self.random_state)
+        n_init = validation.count(self.n_init, "n_init", minimum=1)
+        rng = validation.random_state(self.random_state)
         # Seeding on per-dimension standardised data keeps a dimension measured in large units
         # from dominating the K-means distances.
         return (_m_step(X, weights, np.eye(k)[weighted_kmeans(standardised, weights, k, rng)],
@@ -188,7 +187,7 @@ class GaussianMixture:
     def _check_X(self, X: object) -> np.ndarray:
         if not hasattr(self, "means_"):
             raise ValueError("this GaussianMixture is not fitted yet: call fit first")
-        return as_finite_array(X, "X", shape=(None, self.n_features_in_))
+        return validation.float_array(X, "X", shape=(None, self.n_features_in_))
 
     def _log_joint(self, X: np.ndarray) -> np.ndarray:
         return _log_gaussian(X, self.means_, self.precisions_cholesky_) + np.log(self.weights_)
@@ -200,7 +199,7 @@ class GaussianMixture:
     def score(self, X: object, sample_weight: object = None) -> float:
         """Weighted mean log-likelihood sum_n w_n log p(x_n) / sum_n w_n [nats]."""
         X = self._check_X(X)
-        weights = check_sample_weight(sample_weight, len(X))
+        weights = validation.sample_weight(sample_weight, len(X))
         return float(np.average(_logsumexp(self._log_joint(X)), weights=weights))
 
     def predict_proba(self, X: object) -> np.ndarray:
@@ -218,12 +217,12 @@ class GaussianMixture:
         Weights count points: N_eff = sum of weights, so pass weights on the scale of point counts.
         """
         X = self._check_X(X)
-        weights = check_sample_weight(sample_weight, len(X))
+        weights = validation.sample_weight(sample_weight, len(X))
         log_likelihood = float(weights @ _logsumexp(self._log_joint(X)))
         return -2.0 * log_likelihood + self.n_parameters() * float(np.log(weights.sum()))
 
     def sample(self, n_samples: int = 1,
-               random_state: RandomState = None) -> tuple[np.ndarray, np.ndarray]:
+               random_state: validation.RandomState = None) -> tuple[np.ndarray, np.ndarray]:
         """Draw ``n_samples`` points.
 
         Returns
@@ -233,8 +232,8 @@ class GaussianMixture:
         """
         if not hasattr(self, "means_"):
             raise ValueError("this GaussianMixture is not fitted yet: call fit first")
-        n_samples = check_count(n_samples, "n_samples")
-        rng = check_random_state(random_state)
+        n_samples = validation.count(n_samples, "n_samples", minimum=1)
+        rng = validation.random_state(random_state)
         counts = rng.multinomial(n_samples, self.weights_ / self.weights_.sum())
         labels = np.repeat(np.arange(self.n_components), counts)
         chol = np.linalg.cholesky(self.covariances_)
@@ -264,7 +263,7 @@ class GaussianMixture:
 
 
 def select_by_bic(X: object, sample_weight: object = None, k_range: Iterable[int] = range(1, 9),
-                  n_init: int = 5, random_state: RandomState = None, *, reg_covar: float = 1e-6,
+                  n_init: int = 5, random_state: validation.RandomState = None, *, reg_covar: float = 1e-6,
                   tol: float = 1e-3, max_iter: int = 100
                   ) -> tuple[GaussianMixture, dict[int, float]]:
     """Fit one mixture per K (each the best of ``n_init`` K-means restarts) and keep the one of
@@ -285,9 +284,9 @@ def select_by_bic(X: object, sample_weight: object = None, k_range: Iterable[int
     best : the fitted mixture of minimum BIC
     table : {K: BIC} of every K tried
     """
-    X = as_finite_array(X, "X", ndim=2)
-    weights = check_sample_weight(sample_weight, len(X))
-    ks = sorted({check_count(k, "k_range entries") for k in k_range})
+    X = validation.float_array(X, "X", ndim=2)
+    weights = validation.sample_weight(sample_weight, len(X))
+    ks = sorted({validation.count(k, "k_range entries", minimum=1) for k in k_range})
     if not ks:
         raise ValueError("k_range must hold at least one component count")
     n_points = int((weights > 0).sum())
@@ -296,7 +295,7 @@ def select_by_bic(X: object, sample_weight: object = None, k_range: Iterable[int
         raise ValueError(f"X has {n_points} points of positive weight, fewer than the "
                          f"{n_parameters(ks[0], X.shape[1])} free parameters of the smallest K "
                          f"({ks[0]}) in {X.shape[1]} dimensions")
-    rng = check_random_state(random_state)
+    rng = validation.random_state(random_state)
     best, table = None, {}
     log_n = float(np.log(weights.sum()))
     for k in feasible:

@@ -22,7 +22,7 @@ from typing import Any, Iterable, Sequence
 
 import numpy as np
 
-from .atomic import atomic_write
+from lff_common.atomic import atomic_write
 from .dataset import Dataset, trajectory_points
 from .gmm import GaussianMixture, select_by_bic
 from .policy import (BalancedMeanPolicy, DonutPolicy, MeanPolicy, PolicyOptions, VelocityField,
@@ -30,7 +30,7 @@ from .policy import (BalancedMeanPolicy, DonutPolicy, MeanPolicy, PolicyOptions,
 from .rollout import DURATION_FACTOR
 from .scaling import Standardizer
 from .update import sample_and_merge
-from .validation import RandomState, check_choice, check_random_state
+from lff_common import validation
 
 METHODS = ("dmm", "mean", "balanced")
 #: Each method's covariance floor (``reg_covar``, a fraction of each standardised dimension's
@@ -71,6 +71,9 @@ class LearnedModel:
     sources : where the data came from, in order: the demonstrations fitted, then each merged
         trial (bag paths, or names); kept in checkpoints so a session can check what a model
         already holds
+    seed : the seed of the fit; the model's random streams (trials' first steps, updates'
+        draws) derive from it (:func:`lff_learner.session.trial_seed`), so whoever serves the
+        model draws the same trials
     """
 
     joints: tuple[str, ...]
@@ -88,9 +91,10 @@ class LearnedModel:
     bic_tables: tuple[dict[int, float], ...]
     last_update: dict[str, Any] | None = None
     sources: tuple[str, ...] = ()
+    seed: int = 0
 
     def __post_init__(self) -> None:
-        check_choice(self.method, "method", METHODS)
+        validation.choice(self.method, "method", METHODS)
         expected = 2 if self.method == "balanced" else 1
         if len(self.mixtures) != expected or len(self.classes) != expected:
             raise ValueError(f"method {self.method!r} needs {expected} mixture(s) and class "
@@ -142,7 +146,7 @@ class LearnedModel:
 
     # -- serving -----------------------------------------------------------------------------
 
-    def policy(self, random_state: RandomState = None) -> VelocityPolicy:
+    def policy(self, random_state: validation.RandomState = None) -> VelocityPolicy:
         """A policy with ``velocity(state, previous=None) -> (velocity, info)``, physical units.
 
         Cheap to create (the model holds the precomputed fields); one per trajectory served at a
@@ -158,7 +162,7 @@ class LearnedModel:
 
     def update(self, trajectory_positions: object, dt_or_stamps: object, *, success: bool = False,
                failure_mode: str = "", reward: float = math.nan, weight: float = 1.0,
-               random_state: RandomState = None, source: str = "") -> "LearnedModel":
+               random_state: validation.RandomState = None, source: str = "") -> "LearnedModel":
         """A new model with one trial merged in (this one is unchanged); ``n_updates`` + 1.
 
         Parameters
@@ -196,7 +200,7 @@ class LearnedModel:
         target = self._class_of(failure_mode, standardised)
         mixtures = list(self.mixtures)
         mixtures[target] = sample_and_merge(mixtures[target], standardised,
-                                            check_random_state(random_state),
+                                            validation.random_state(random_state),
                                             None if math.isnan(reward) else reward, weight)
         record = {"success": bool(success), "failure_mode": str(failure_mode),
                   "class": self.classes[target], "reward": reward, "weight": float(weight),
@@ -230,7 +234,7 @@ class LearnedModel:
             "rest_speed": self.rest_speed, "reward_weighted": self.reward_weighted,
             "n_updates": self.n_updates,
             "bic_tables": [{str(k): v for k, v in t.items()} for t in self.bic_tables],
-            "last_update": self.last_update, "sources": list(self.sources),
+            "last_update": self.last_update, "sources": list(self.sources), "seed": self.seed,
             "mixtures": [{**{p: getattr(m, p) for p in _MIXTURE_PARAMS},
                           **{s: _plain(getattr(m, s)) for s in _MIXTURE_STATS}}
                          for m in self.mixtures],
@@ -265,7 +269,8 @@ class LearnedModel:
                 bic_tables=tuple({int(k): float(v) for k, v in t.items()}
                                  for t in metadata["bic_tables"]),
                 last_update=metadata["last_update"],
-                sources=tuple(str(s) for s in metadata.get("sources", ())))
+                sources=tuple(str(s) for s in metadata.get("sources", ())),
+                seed=int(metadata.get("seed", 0)))
         except (OSError, ValueError, KeyError, TypeError, AttributeError, zipfile.BadZipFile,
                 json.JSONDecodeError) as exc:
             raise ValueError(f"{path} is not a readable lff_learner model file: {exc}") from None
@@ -290,7 +295,7 @@ def _column_names(joints: Sequence[str]) -> list[str]:
 
 def fit_model(dataset: Dataset, joints: Sequence[str], method: str = "dmm", *,
               k_range: Iterable[int] = range(1, 9), n_init: int = 5,
-              random_state: RandomState = None, reward_weighted: bool = False,
+              random_state: validation.RandomState = None, reward_weighted: bool = False,
               reg_covar: float | None = None, **policy_options: Any) -> LearnedModel:
     """Fit the model of ``method`` to a dataset: standardise, then select K by BIC.
 
@@ -300,7 +305,8 @@ def fit_model(dataset: Dataset, joints: Sequence[str], method: str = "dmm", *,
     joints : D joint names, in the dataset's column order
     method : "dmm" | "mean" | "balanced"
     k_range : candidate component counts; n_init : K-means restarts per K
-    random_state : None, int or Generator; one stream serves every fit
+    random_state : None, int or Generator; one stream serves every fit. An int is also the
+        model's ``seed``
     reward_weighted : weight each point by its demonstration's reward (000 Sect. 4.3); every
         demonstration then needs a reward
     reg_covar : ridge added to every component's covariance, relative to each dimension's
@@ -322,7 +328,7 @@ def fit_model(dataset: Dataset, joints: Sequence[str], method: str = "dmm", *,
     joints = tuple(str(j) for j in joints)
     if len(joints) != dataset.n_dims or len(set(joints)) != len(joints):
         raise ValueError(f"joints must be {dataset.n_dims} distinct names, got {list(joints)}")
-    check_choice(method, "method", METHODS)
+    validation.choice(method, "method", METHODS)
     if reg_covar is None:
         reg_covar = DEFAULT_REG_COVAR[method]
     options = PolicyOptions.from_dict(policy_options)
@@ -342,7 +348,7 @@ def fit_model(dataset: Dataset, joints: Sequence[str], method: str = "dmm", *,
         masks = [dataset.labels == c for c in classes]
     else:
         classes, masks = ("",), [np.ones(len(Z), dtype=bool)]
-    rng = check_random_state(random_state)
+    rng = validation.random_state(random_state)
     k_range = list(k_range)
     mixtures, tables = [], []
     jacobian = scaler.log_jacobian()
@@ -356,7 +362,9 @@ def fit_model(dataset: Dataset, joints: Sequence[str], method: str = "dmm", *,
                         classes=classes, options=options, dt=dataset.dt,
                         max_duration=dataset.max_duration, smoothing=dataset.smoothing,
                         rest_speed=dataset.rest_speed, reward_weighted=bool(reward_weighted),
-                        n_updates=0, bic_tables=tuple(tables), sources=dataset.names)
+                        n_updates=0, bic_tables=tuple(tables), sources=dataset.names,
+                        seed=int(random_state) if isinstance(random_state, (int, np.integer))
+                        else 0)
 
 
 def _balanced_classes(dataset: Dataset) -> tuple[str, str]:

@@ -14,7 +14,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .demos import load_demonstration  # noqa: E402
+from .demos import load_trajectory  # noqa: E402
 from .session import TrialRecord  # noqa: E402
 
 
@@ -43,13 +43,13 @@ def plot_session(demo_bags: Sequence[str | PathLike[str]], trials: Sequence[Tria
     BagError, ValueError
         a bag cannot be read
     """
-    loaded = [load_demonstration(b) for b in demo_bags]
+    loaded = [load_trajectory(b) for b in demo_bags]
     joints = loaded[0][1]
     # each bag read and differenced once, for every joint's axis
     demo_curves = [(demo, state_velocity(demo.positions, demo.stamps)) for demo, _ in loaded]
     trial_curves = []
     for record in trials:
-        trial, _ = load_demonstration(record.bag_path, joints)
+        trial, _ = load_trajectory(record.bag_path, joints)
         trial_curves.append((record, state_velocity(trial.positions, trial.stamps)))
     n = len(joints)
     fig, axes = plt.subplots(1, n, figsize=(6.4 * min(n, 3), 4.8), squeeze=False)

@@ -44,8 +44,7 @@ from .donut import GAMMA, LAMBDA_MAX, DonutFamily, donut_width
 from .gmm import GaussianMixture
 from .optimize import bfgs_maximize, gradient_ascent, promised_gain
 from .scaling import Standardizer
-from .validation import (RandomState, as_finite_array, check_choice, check_count,
-                         check_positive, check_random_state)
+from lff_common import validation
 
 OPTIMIZERS = ("bfgs", "gradient")
 FIRST_STEPS = ("mean", "random")
@@ -99,23 +98,23 @@ class PolicyOptions:
     learning_rate: float = 0.1
 
     def __post_init__(self) -> None:
-        check_positive(self.lambda_max, "lambda_max")
-        check_choice(self.exploration_norm, "exploration_norm", EXPLORATION_NORMS)
-        check_choice(self.optimizer, "optimizer", OPTIMIZERS)
-        check_choice(self.first_step, "first_step", FIRST_STEPS)
-        check_choice(self.multiway, "multiway", MULTIWAY)
+        validation.positive(self.lambda_max, "lambda_max")
+        validation.choice(self.exploration_norm, "exploration_norm", EXPLORATION_NORMS)
+        validation.choice(self.optimizer, "optimizer", OPTIMIZERS)
+        validation.choice(self.first_step, "first_step", FIRST_STEPS)
+        validation.choice(self.multiway, "multiway", MULTIWAY)
         if not isinstance(self.start_check, (bool, np.bool_)):
             raise ValueError(f"start_check must be a bool, got {self.start_check!r}")
-        if not 0.0 <= check_positive(self.alpha, "alpha", allow_zero=True) <= 1.0:
+        if not 0.0 <= validation.positive(self.alpha, "alpha", allow_zero=True) <= 1.0:
             raise ValueError(f"alpha must be in [0, 1], got {self.alpha!r}")
-        if check_positive(self.gamma, "gamma") <= 1.0:
+        if validation.positive(self.gamma, "gamma") <= 1.0:
             raise ValueError(f"gamma must be > 1, got {self.gamma!r}")
         if self.exploration is not None and not (
-                0.0 <= check_positive(self.exploration, "exploration", allow_zero=True) <= 1.0):
+                0.0 <= validation.positive(self.exploration, "exploration", allow_zero=True) <= 1.0):
             raise ValueError(f"exploration must be None or in [0, 1], got {self.exploration!r}")
-        check_positive(self.ftol, "ftol")
-        check_count(self.max_iter, "max_iter")
-        check_positive(self.learning_rate, "learning_rate")
+        validation.positive(self.ftol, "ftol")
+        validation.count(self.max_iter, "max_iter", minimum=1)
+        validation.positive(self.learning_rate, "learning_rate")
 
     def to_dict(self) -> dict[str, Any]:
         """Plain JSON-ready values."""
@@ -201,7 +200,7 @@ class VelocityField:
 
 
 def _check_vector(value: object, name: str, n: int) -> np.ndarray:
-    return as_finite_array(value, name, shape=(n,))
+    return validation.float_array(value, name, shape=(n,))
 
 
 def _exploration(options: PolicyOptions, variance: np.ndarray) -> float:
@@ -251,11 +250,11 @@ class DonutPolicy:
     """
 
     def __init__(self, field: VelocityField, options: PolicyOptions | None = None,
-                 random_state: RandomState = None) -> None:
+                 random_state: validation.RandomState = None) -> None:
         self.field = field
         self.options = options or PolicyOptions()
         self.family = DonutFamily(field.n_dims, self.options.gamma, self.options.lambda_max)
-        self._rng = check_random_state(random_state)
+        self._rng = validation.random_state(random_state)
         # (last answer [physical], last answer, the one before or None [standardised], metric)
         self._memory: tuple[np.ndarray, np.ndarray, np.ndarray | None, np.ndarray] | None = None
 
@@ -346,7 +345,7 @@ class BalancedMeanPolicy:
                  options: PolicyOptions | None = None) -> None:
         if len(fields) != 2 or fields[0].n_dims != fields[1].n_dims:
             raise ValueError("fields must be two VelocityFields of the same dimension")
-        weights = as_finite_array(class_weights, "class_weights", shape=(2,))
+        weights = validation.float_array(class_weights, "class_weights", shape=(2,))
         if (weights <= 0).any():
             raise ValueError("class_weights must be positive")
         self.fields = tuple(fields)

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .policy import VelocityPolicy
-from .validation import as_finite_array, check_positive
+from lff_common import validation
 
 DURATION_FACTOR = 1.5
 
@@ -65,14 +65,14 @@ def rollout(policy: VelocityPolicy, x0: object, dt: float, *, max_duration: floa
     -------
     Rollout
     """
-    x = as_finite_array(x0, "x0", ndim=1)
+    x = validation.float_array(x0, "x0", ndim=1)
     n = len(x)
-    dt = check_positive(dt, "dt")
-    max_duration = check_positive(max_duration, "max_duration")
-    min_speed = check_positive(min_speed, "min_speed", allow_zero=True)
+    dt = validation.positive(dt, "dt")
+    max_duration = validation.positive(max_duration, "max_duration")
+    min_speed = validation.positive(min_speed, "min_speed", allow_zero=True)
     lower = upper = None
     if joint_limits is not None:
-        limits = as_finite_array(joint_limits, "joint_limits", shape=(n, 2))
+        limits = validation.float_array(joint_limits, "joint_limits", shape=(n, 2))
         lower, upper = limits[:, 0], limits[:, 1]
         if (lower >= upper).any():
             raise ValueError("joint_limits must have lower < upper in every row")

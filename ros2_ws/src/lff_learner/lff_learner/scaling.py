@@ -9,7 +9,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .validation import as_finite_array, check_sample_weight
+from lff_common import validation
 
 # A column whose weighted standard deviation is below this fraction of its largest magnitude is
 # constant up to rounding: it carries no information and would make covariances singular.
@@ -61,16 +61,16 @@ class Standardizer:
             columns: Sequence[str] | None = None) -> "Standardizer":
         """Fit to (N, d) data ``X`` with optional (N,) weights; ``columns`` name the columns in
         error messages. Raises ValueError on non-finite data, bad weights or constant columns."""
-        X = as_finite_array(X, "X", ndim=2)
-        weights = check_sample_weight(sample_weight, len(X))
+        X = validation.float_array(X, "X", ndim=2)
+        weights = validation.sample_weight(sample_weight, len(X))
         self.mean_, self.scale_ = weighted_mean_std(X, weights, "X", columns)
         return self
 
     @classmethod
     def from_parameters(cls, mean: object, scale: object) -> "Standardizer":
         """A fitted standardiser with the given (d,) mean and (d,) positive scale."""
-        mean = as_finite_array(mean, "mean", ndim=1)
-        scale = as_finite_array(scale, "scale", shape=(len(mean),))
+        mean = validation.float_array(mean, "mean", ndim=1)
+        scale = validation.float_array(scale, "scale", shape=(len(mean),))
         if (scale <= 0).any():
             raise ValueError("scale must be positive in every dimension")
         scaler = cls()

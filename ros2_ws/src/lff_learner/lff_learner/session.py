@@ -28,10 +28,10 @@ from pathlib import Path
 
 import numpy as np
 
-from lff_teach.bags import (DEMO_INFO_TOPIC, PARTIAL_SUFFIX, TRIAL_OUTCOME_TOPIC, BagError,
+from lff_common.bags import (DEMO_INFO_TOPIC, PARTIAL_SUFFIX, TRIAL_OUTCOME_TOPIC, BagError,
                             demo_info_data, read_bag, trial_outcome_data)
 
-from .atomic import atomic_write
+from lff_common.atomic import atomic_write
 
 #: How a human grade scales the merged trial's point weights (000 Sect. 8 tutelage). A trial
 #: graded better than the previous one pulls the model towards it twice as hard (the seeds'
@@ -70,66 +70,6 @@ def trial_seed(seed: int, purpose: str, n_updates: int, trials_on_model: int = 0
 
 
 @dataclass(frozen=True)
-class TrialEndRule:
-    """When the learner's stream of a trial stops (001 Sect. III, math.md 5).
-
-    Attributes
-    ----------
-    max_duration : 1.5 x the longest demonstrated motion [s]
-    min_speed : the commanded speed counts as "near zero" below this [rad/s]; only once the
-        commands have been faster than twice this (a trial starting from rest is not over)
-    settle_time : ... and only when it stays below for this long [s]: a motion that slows for
-        an instant (the hand meeting an object) is not over either
-    """
-
-    max_duration: float
-    min_speed: float = 0.05
-    settle_time: float = 0.2
-
-    def __post_init__(self) -> None:
-        if not (self.max_duration > 0 and math.isfinite(self.max_duration)):
-            raise ValueError(f"max_duration must be > 0 s, got {self.max_duration!r}")
-        if not self.min_speed > 0:
-            raise ValueError(f"min_speed must be > 0 rad/s, got {self.min_speed!r}")
-        if not self.settle_time >= 0:
-            raise ValueError(f"settle_time must be >= 0 s, got {self.settle_time!r}")
-
-
-class TrialEndDetector:
-    """Feeds on (time, commanded speed) and says when and why the stream should stop."""
-
-    def __init__(self, rule: TrialEndRule) -> None:
-        self.rule = rule
-        self._start: float | None = None
-        self._moved = False
-        self._slow_since: float | None = None
-
-    def update(self, t: float, speed: float) -> str | None:
-        """None while the trial goes on, else the reason to stop.
-
-        Parameters
-        ----------
-        t : time of the command [s] (sim time)
-        speed : norm of the commanded velocity [rad/s]
-        """
-        if self._start is None:
-            self._start = t
-        if speed > 2.0 * self.rule.min_speed:
-            self._moved = True
-        if not (self._moved and speed < self.rule.min_speed):
-            self._slow_since = None
-        elif self._slow_since is None:
-            self._slow_since = t
-        elif t - self._slow_since >= self.rule.settle_time:
-            return (f"the commanded speed stayed below {self.rule.min_speed:g} rad/s for "
-                    f"{self.rule.settle_time:g} s")
-        if t - self._start >= self.rule.max_duration:
-            return (f"{self.rule.max_duration:.2f} s passed (1.5 x the longest "
-                    "demonstration)")
-        return None
-
-
-@dataclass(frozen=True)
 class SessionSettings:
     """What a session is; a restart on its directory must ask for the same."""
 
@@ -149,7 +89,16 @@ class SessionSettings:
 
 @dataclass(frozen=True)
 class TrialRecord:
-    """A completed trial, as its bag records it."""
+    """A completed trial, as its bag records it.
+
+    Attributes
+    ----------
+    trial_id : 1-based trial number
+    bag_path : the trial's bag ("" for a trial kept in memory only)
+    success, failure_mode, reward, grade, label_source, duration, note : its label and outcome
+    trajectory : the model joints' (T, D) positions [rad] and (T,) stamps [s] of a trial kept
+        in memory (an in-process session without a directory); None when it is in its bag
+    """
 
     trial_id: int
     bag_path: str
@@ -160,10 +109,18 @@ class TrialRecord:
     label_source: str
     duration: float
     note: str
+    trajectory: tuple[np.ndarray, np.ndarray] | None = field(default=None, compare=False,
+                                                             repr=False)
 
     @property
     def weight(self) -> float:
+        """The update weight of its grade (:data:`GRADE_WEIGHTS`)."""
         return grade_weight(self.grade)
+
+    @property
+    def source(self) -> str:
+        """What a model that merged it lists among its sources: the bag, or "trial <n>"."""
+        return self.bag_path or f"trial {self.trial_id}"
 
 
 @dataclass

@@ -19,10 +19,10 @@ import math
 import numpy as np
 
 from .gmm import GaussianMixture
-from .validation import RandomState, as_finite_array, check_positive, check_random_state
+from lff_common import validation
 
 
-def sample_and_merge(model: GaussianMixture, trajectory_points: object, random_state: RandomState,
+def sample_and_merge(model: GaussianMixture, trajectory_points: object, random_state: validation.RandomState,
                      reward: float | None = None, weight: float = 1.0) -> GaussianMixture:
     """A new mixture that has merged one trial into ``model`` (which is left unchanged).
 
@@ -45,15 +45,15 @@ def sample_and_merge(model: GaussianMixture, trajectory_points: object, random_s
         raise ValueError("model carries no data weight (total_weight_ is 0): fit it on data "
                          "before merging trials into it")
     d = model.n_features_in_
-    points = as_finite_array(trajectory_points, "trajectory_points", shape=(None, d))
+    points = validation.float_array(trajectory_points, "trajectory_points", shape=(None, d))
     if len(points) == 0:
         raise ValueError("trajectory_points must hold at least one point")
     if reward is not None and math.isnan(reward):
         reward = None
-    scale = check_positive(weight, "weight", allow_zero=True)
+    scale = validation.positive(weight, "weight", allow_zero=True)
     if reward is not None:
-        scale *= check_positive(reward, "reward", allow_zero=True)
-    rng = check_random_state(random_state)
+        scale *= validation.positive(reward, "reward", allow_zero=True)
+    rng = validation.random_state(random_state)
     n_draws = max(len(points), model.n_parameters())
     drawn, _ = model.sample(n_draws, rng)
     merged = np.vstack([drawn, points])

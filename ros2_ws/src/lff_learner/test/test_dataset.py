@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from lff_learner.dataset import Demonstration, build_dataset, smooth_positions, trajectory_points
+from lff_learner.dataset import Trajectory, build_dataset, smooth_positions, trajectory_points
 from lff_learner.model import fit_model
 from lff_learner.rollout import rollout
 
@@ -21,7 +21,7 @@ def demos_at_rest():
     out = []
     for i, (amplitude, mode) in enumerate([(1.0, "too_little"), (1.4, "too_much")]):
         t, x = minimum_jerk(amplitude)
-        out.append(Demonstration(x[:, None], t, failure_mode=mode, name=f"demo{i}", reward=0.5))
+        out.append(Trajectory(x[:, None], t, failure_mode=mode, name=f"demo{i}", reward=0.5))
     return out
 
 
@@ -92,9 +92,9 @@ def test_a_rollout_from_the_demonstrations_rest_start_moves_only_with_rest_trimm
 
 
 def bad(**changes):
-    demo = Demonstration(np.linspace(0, 1, 20)[:, None], np.linspace(0, 1, 20), name="bad")
+    demo = Trajectory(np.linspace(0, 1, 20)[:, None], np.linspace(0, 1, 20), name="bad")
     fields = {**demo.__dict__, **changes}
-    return [Demonstration(**fields), demos_at_rest()[0]]
+    return [Trajectory(**fields), demos_at_rest()[0]]
 
 
 @pytest.mark.parametrize("demos, kwargs, message", [
@@ -117,10 +117,10 @@ def test_bad_demonstrations_are_refused(demos, kwargs, message):
 
 def test_mismatched_joint_counts_are_refused():
     t, x = minimum_jerk(1.0)
-    two = Demonstration(np.c_[x, 0.5 * x], t, name="two joints")
+    two = Trajectory(np.c_[x, 0.5 * x], t, name="two joints")
     with pytest.raises(ValueError, match="joint count"):
         build_dataset([demos_at_rest()[0], two])
 
 
 def test_an_unknown_reward_is_nan():
-    assert math.isnan(Demonstration(np.zeros((3, 1)), np.arange(3.0)).reward)
+    assert math.isnan(Trajectory(np.zeros((3, 1)), np.arange(3.0)).reward)

@@ -6,7 +6,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from lff_learner.dataset import Demonstration, build_dataset, trajectory_points
+from lff_learner.dataset import Trajectory, build_dataset, trajectory_points
 from lff_learner.model import LearnedModel, fit_model
 from lff_learner.policy import BalancedMeanPolicy, DonutPolicy, MeanPolicy
 from lff_learner.rollout import rollout
@@ -26,7 +26,7 @@ def demos(rewards=(0.4, 0.9, 0.0), modes=("too_little", "too_much", "too_much"))
     out = []
     for i, (amplitude, reward, mode) in enumerate(zip((1.0, 1.4, 1.2), rewards, modes)):
         t, x = motion(amplitude, i)
-        out.append(Demonstration(x[:, None], t, failure_mode=mode, reward=reward, name=f"d{i}"))
+        out.append(Trajectory(x[:, None], t, failure_mode=mode, reward=reward, name=f"d{i}"))
     return out
 
 
@@ -210,7 +210,7 @@ def test_reward_weighting_needs_every_reward():
 
 def test_a_joint_that_never_moves_is_named():
     moving = demos()
-    still = [Demonstration(np.c_[d.positions, np.full(len(d.stamps), 0.3)], d.stamps,
+    still = [Trajectory(np.c_[d.positions, np.full(len(d.stamps), 0.3)], d.stamps,
                            name=d.name) for d in moving]
     with pytest.raises(ValueError, match="position of j2"):
         fit_model(build_dataset(still), ["j1", "j2"], "dmm", k_range=K_RANGE, n_init=1)

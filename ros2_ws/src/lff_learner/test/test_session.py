@@ -5,35 +5,16 @@ import numpy as np
 import pytest
 
 from lff_learner.plotting import plot_session
-from lff_learner.session import (SessionDirectory, SessionSettings, TrialEndDetector,
-                                 TrialEndRule, grade_weight, read_trial, update_reward)
-from lff_teach.bags import (DEMO_INFO_TOPIC, DEMO_INFO_TYPE, JOINT_STATE_TYPE,
+from lff_learner.session import (SessionDirectory, SessionSettings, grade_weight, read_trial,
+                                 update_reward)
+from lff_learner.stream import TrialEndRule
+from lff_common.bags import (DEMO_INFO_TOPIC, DEMO_INFO_TYPE, JOINT_STATE_TYPE,
                             JOINT_STATES_TOPIC, TRIAL_OUTCOME_TOPIC, TRIAL_OUTCOME_TYPE,
                             BagError, BagRecorder, DemoInfoData, JointStates, TrialOutcomeData,
                             demo_info_message, joint_state_message, trial_outcome_message,
-                            write_demonstration)
+                            write_demo_bag)
 
 JOINT = "wam/shoulder_pitch_joint"
-
-
-def test_stream_stops_only_after_moving_and_staying_slow():
-    detector = TrialEndDetector(TrialEndRule(max_duration=2.0, min_speed=0.05, settle_time=0.2))
-    # a start from rest is not the end
-    assert all(detector.update(0.002 * i, 0.01) is None for i in range(100))
-    assert detector.update(0.2, 0.5) is None
-    # an instant of slowness (the hand meeting an object) is not the end either
-    assert detector.update(0.21, 0.0) is None
-    assert detector.update(0.25, 0.5) is None
-    assert detector.update(0.30, 0.01) is None
-    assert detector.update(0.45, 0.01) is None
-    assert "stayed below 0.05 rad/s for 0.2 s" in detector.update(0.50, 0.01)
-
-
-def test_stream_stops_at_one_and_a_half_times_the_longest_demonstration():
-    detector = TrialEndDetector(TrialEndRule(max_duration=1.0))
-    assert detector.update(10.0, 1.0) is None       # times count from the first command
-    assert detector.update(10.999, 1.0) is None
-    assert "1.00 s passed" in detector.update(11.0, 1.0)
 
 
 def test_rules_reject_bad_values():
@@ -102,7 +83,7 @@ def test_completed_trials_in_order_and_interrupted_ones_discarded(tmp_path):
 
 
 def test_a_trial_bag_without_its_outcome_is_refused(tmp_path):
-    bag = write_demonstration(tmp_path / "t", JointStates([JOINT], [0.0, 0.1], [[0.0], [0.1]]),
+    bag = write_demo_bag(tmp_path / "t", JointStates([JOINT], [0.0, 0.1], [[0.0], [0.1]]),
                               DemoInfoData(task="flipup", robot="wam", joints=(JOINT,)))
     with pytest.raises(BagError, match="/lff/trial_outcome"):
         read_trial(bag)
@@ -115,7 +96,7 @@ def test_session_plot_is_written(tmp_path):
     for name, scale in (("too_little", 0.5), ("too_much", 1.5)):
         t = np.linspace(0.0, 1.0, 200)
         q = 1.75 - 0.45 * scale * (10 * t**3 - 15 * t**4 + 6 * t**5)
-        demos.append(write_demonstration(
+        demos.append(write_demo_bag(
             tmp_path / name, JointStates([JOINT], t, q[:, None]),
             DemoInfoData(task="flipup", robot="wam", joints=(JOINT,), labelled=True,
                          failure_mode=name)))

@@ -11,8 +11,8 @@ string task                          # task name: flipup | basket | nao_basket
 string robot                         # robot model: wam | ur5 | baxter | nao
 bool success                         # true when the task was accomplished
 string label_source                  # who judged it: "auto" (the sim's task monitor) or "human"
-float64 reward                       # task reward in [0, 1] (000 Sect. 4.3); NaN when none
-int8 grade                           # tutelage grade against the previous trial (000 Sect. 8): -1 worse, 0 no change, +1 better
+float64 reward                       # task reward in [0, 1] ([GB12] Sect. 4.3); NaN when none
+int8 grade                           # tutelage grade against the previous trial ([GB12] Sect. 8): -1 worse, 0 no change, +1 better
 builtin_interfaces/Duration duration # trial length, from reset to outcome (sim time)
 string bag_path                      # rosbag2 directory holding the trial; empty when not recorded
 string note                          # free-form text: failure mode, monitor details, a person's remark

@@ -1,20 +1,38 @@
-# Default parameters of the sim bridge node (ros2 run lff_sim_bridge sim), the values it
-# declares without this file. Copy and edit, then:
-#   ros2 run lff_sim_bridge sim --ros-args --params-file my_sim.yaml
-# An empty list means "the default" (see each entry); -p NAME:=VALUE overrides one value.
-sim_bridge:
+# Parameters of `ros2 run lff_sim_bridge sim` (node sim_bridge), at their
+# defaults. Generated from the node's parameter table by tools/param_files.py.
+#   ros2 run lff_sim_bridge sim --ros-args --params-file $(ros2 pkg prefix lff_sim_bridge)/share/lff_sim_bridge/config/sim.yaml
+# An empty list means "the default" that the description gives.
+/**:
   ros__parameters:
-    robot: wam                      # wam | ur5 | baxter | nao
-    task: flipup                    # a registered task name; "" for the robot alone
-    mode: lockstep                  # lockstep (one control period per command) | realtime
-    rate: 500.0                     # control rate [Hz]
-    timestep: 0.002                 # MuJoCo timestep [s]; 1/rate a whole multiple of it
-    controlled_joints: []           # command order; []: the task's (no task: every servo)
-    command_topic: /velocity_controller/commands   # std_msgs/Float64MultiArray [rad/s]
-    seed: 0                         # seed of the trials' randomness (int >= 0)
-    initial_position: []            # controlled joints' start [rad]; []: the task's / home
-    teach_joints: []                # passive, gravity compensated, moved by ~/guide [N m]
-    publish_clock: true             # /clock at every control period
-    lockstep_timeout: 0.2           # [s] wall time without a command: re-publish / free run
-    gravity_compensation: true      # compensate the robot's weight in its motors
-    viewer: false                   # MuJoCo's viewer (needs a display)
+    # robot model (one of: wam, ur5, baxter, nao)
+    robot: wam
+    # task scene (a registered task name); empty: the robot alone
+    task: flipup
+    # lockstep (one control period per command) | realtime (steps at wall-clock rate with the latest
+    # command) (one of: lockstep, realtime)
+    mode: lockstep
+    # control rate: one command / one /joint_states per period [Hz]
+    rate: 500.0
+    # MuJoCo timestep; 1/rate must be a whole multiple [s]
+    timestep: 0.002
+    # joints commanded by command_topic, in command order; empty: the task's but its teach joints
+    # (no task: every servoed joint that is not a teach joint)
+    controlled_joints: []
+    # std_msgs/Float64MultiArray velocity commands [rad/s] in controlled_joints order
+    command_topic: /velocity_controller/commands
+    # seed of the trials' randomness
+    seed: 0
+    # controlled joints' start positions; empty: the task's (else the robot's home pose) [rad]
+    initial_position: []
+    # passive, gravity-compensated joints moved by ~/guide torques (teach mode; in lockstep each
+    # guide message steps one period)
+    teach_joints: []
+    # publish /clock (sim time) at every control period
+    publish_clock: true
+    # lockstep: wall time without a command after which the sim re-publishes its waiting state, or
+    # steps in real time with the last command [s]
+    lockstep_timeout: 0.2
+    # compensate the robot's weight in its motors
+    gravity_compensation: true
+    # open MuJoCo's viewer (needs a display)
+    viewer: false

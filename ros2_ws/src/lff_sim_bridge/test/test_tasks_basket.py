@@ -13,7 +13,7 @@ import pytest
 
 from lff_sim_bridge.sim import Simulation
 from lff_sim_bridge.tasks.basket import Basket
-from lff_sim_bridge.tasks.scripted import minimum_jerk, play, rollout
+from lff_sim_bridge.tasks.scripted import minimum_jerk, play, attempt_states
 
 
 @pytest.fixture(scope="module")
@@ -35,7 +35,7 @@ def record(sim, attempt):
     push = model.equality("push").id
     robot = {g for g in range(model.ngeom) if model.geom(g).name.startswith("wam/")}
     path, spin, pushing, touched = [], [], [], set()
-    for _ in rollout(sim, attempt):
+    for _ in attempt_states(sim, attempt):
         path.append(data.xpos[ball].copy())
         spin.append(data.qvel[lever])
         pushing.append(bool(data.eq_active[push]))

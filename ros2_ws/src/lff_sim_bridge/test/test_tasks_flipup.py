@@ -15,7 +15,7 @@ from scipy.spatial.transform import Rotation
 
 from lff_sim_bridge.sim import Simulation
 from lff_sim_bridge.tasks.flipup import RATE_SCALE, FlipUp
-from lff_sim_bridge.tasks.scripted import Attempt, minimum_jerk, play, rollout
+from lff_sim_bridge.tasks.scripted import Attempt, minimum_jerk, play, attempt_states
 
 HAND = ("wam/wrist_pitch_ball", "wam/wrist_yaw_housing", "wam/palm", "wam/forearm")
 
@@ -40,7 +40,7 @@ def record(sim, attempt):
     block = model.geom("block").id
     joint = sim.robot.index(sim.task.joint)
     times, phis, q, qdot, touched = [], [], [], [], {}
-    for state in rollout(sim, attempt):
+    for state in attempt_states(sim, attempt):
         times.append(state.time)
         phis.append(tilt(sim))
         q.append(state.position[joint])

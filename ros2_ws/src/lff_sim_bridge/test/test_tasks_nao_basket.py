@@ -8,7 +8,7 @@ import pytest
 
 from lff_sim_bridge.sim import Simulation
 from lff_sim_bridge.tasks.nao_basket import NaoBasket
-from lff_sim_bridge.tasks.scripted import play, rollout
+from lff_sim_bridge.tasks.scripted import play, attempt_states
 
 
 @pytest.fixture(scope="module")
@@ -39,7 +39,7 @@ def throw(sim, attempt):
     joint = model.jnt_qposadr[model.joint("RShoulderPitch").id]
     release = free = None
     path, touched_robot = [], False
-    for _ in rollout(sim, attempt):
+    for _ in attempt_states(sim, attempt):
         path.append(data.qpos[model.jnt_qposadr[ball.jntadr[0]]:][:3].copy())
         if release is None and not data.eq_active[grip]:
             release = float(data.qpos[joint])

@@ -7,7 +7,7 @@ import pytest
 from lff_sim_bridge.sim import Simulation
 from lff_sim_bridge.task import get_task, task_names
 from lff_sim_bridge.tasks.scripted import (REFERENCE_FACTORS, Attempt, ScriptedTask,
-                                           minimum_jerk, play, rollout)
+                                           minimum_jerk, play, attempt_states)
 
 DT = 0.002
 
@@ -119,11 +119,11 @@ def test_window_survives_small_timing_changes_and_is_well_inside_the_velocity_li
     assert task.success_window[1] <= limit_fraction * limit
 
 
-def test_rollout_steps_until_the_verdict_and_play_returns_it():
+def test_attempt_states_step_until_the_verdict_and_play_returns_it():
     task = get_task("flipup")
     sim = Simulation("wam", task)
     attempt = task.reference_attempt("success")
-    states = list(rollout(sim, attempt))
+    states = list(attempt_states(sim, attempt))
     outcome = sim.outcome()
     assert outcome is not None and states[-1].time == pytest.approx(outcome.time)
     assert len(states) == round(outcome.time / sim.control_period)
@@ -133,6 +133,6 @@ def test_rollout_steps_until_the_verdict_and_play_returns_it():
     assert play(sim, attempt) == outcome   # deterministic
 
 
-def test_rollout_needs_a_one_joint_task():
+def test_attempt_states_need_a_one_joint_task():
     with pytest.raises(ValueError, match="expected a Simulation of a 1-D task"):
-        next(rollout(Simulation("wam"), Attempt(duration=0.5, end_position=1.0)))
+        next(attempt_states(Simulation("wam"), Attempt(duration=0.5, end_position=1.0)))

@@ -13,7 +13,7 @@ in-process Simulation with its peak velocity scaled by a factor drawn uniformly 
 before the motion to :data:`TAIL` s of rest after it (a complete demonstration: the recording
 does not stop at the failure), and at least until the task's verdict. Every control period's
 JointState is recorded into ``OUT/<task>/<failure mode>/`` with
-``lff_teach.bags.write_demonstration`` and a DemoInfo labelled with the failure mode and the
+``lff_common.bags.write_demo_bag`` and a DemoInfo labelled with the failure mode and the
 sim's reward. The draws come from ``numpy.random.default_rng(seed)``, one per bag in task and
 failure-mode order, so the bags are reproducible from ``--seed``.
 
@@ -30,7 +30,7 @@ import numpy as np
 from lff_sim_bridge.sim import Simulation
 from lff_sim_bridge.task import get_task
 from lff_sim_bridge.tasks.scripted import ScriptedTask, minimum_jerk, run_commands
-from lff_teach.bags import DemoInfoData, JointStates, write_demonstration
+from lff_common.bags import DemoInfoData, JointStates, write_demo_bag
 
 LEAD = 0.2
 """Rest recorded before the motion starts [s]."""
@@ -82,7 +82,7 @@ def demonstrate(task: ScriptedTask, kind: str, factor: float, out: Path,
                          np.array([s.position for s in samples]),
                          velocities=np.array([s.velocity for s in samples]),
                          efforts=np.array([s.effort for s in samples]))
-    return write_demonstration(out, states, info, overwrite=True), peak, mode
+    return write_demo_bag(out, states, info, overwrite=True), peak, mode
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -36,7 +36,7 @@ import numpy as np
 
 from lff_sim_bridge.sim import Simulation
 from lff_sim_bridge.task import Outcome, get_task, task_names
-from lff_sim_bridge.tasks.scripted import REFERENCE_FACTORS, Attempt, ScriptedTask, rollout
+from lff_sim_bridge.tasks.scripted import REFERENCE_FACTORS, Attempt, ScriptedTask, attempt_states
 
 REPO = Path(__file__).resolve().parents[4]
 SWEEP = (0.3, 1.5)
@@ -63,7 +63,7 @@ def play(sim: Simulation, attempt: Attempt, robot_geoms: frozenset[int]) -> Tria
     """Play ``attempt`` to its verdict, recording which scene geoms the robot touched."""
     model, data = sim.model, sim.data
     touched: set[str] = set()
-    for _ in rollout(sim, attempt, seed=0):
+    for _ in attempt_states(sim, attempt, seed=0):
         for contact in data.contact[:data.ncon]:
             ours = (contact.geom1 in robot_geoms, contact.geom2 in robot_geoms)
             if ours[0] != ours[1]:

@@ -1,28 +1,43 @@
-# The teach node's parameters with their defaults:
-#     ros2 run lff_teach teach --ros-args --params-file <share>/lff_teach/config/teach.yaml
-# (or this file from the source tree). "/**" applies them whatever the node is renamed to.
+# Parameters of `ros2 run lff_teach teach` (node teach), at their
+# defaults. Generated from the node's parameter table by tools/param_files.py.
+#   ros2 run lff_teach teach --ros-args --params-file $(ros2 pkg prefix lff_teach)/share/lff_teach/config/teach.yaml
+# An empty list means "the default" that the description gives.
 /**:
   ros__parameters:
-    mode: kinesthetic             # kinesthetic | skeleton
-    # Kinesthetic: the joints demonstrated, in the order the learner uses (DemoInfo.joints);
-    # empty: every joint of the first /joint_states message. Skeleton mode records
-    # RShoulderPitch. (rcl reads an empty list as "not set", which means empty here.)
+    # what is recorded (one of: kinesthetic, skeleton)
+    mode: kinesthetic
+    # kinesthetic: the joints demonstrated, in the learner's order (DemoInfo.joints); empty: every
+    # joint of the first /joint_states message. Skeleton mode records RShoulderPitch
     joints: []
-    output_dir: demos             # bags go to <output_dir>/<task>_<YYYYmmdd-HHMMSS>_<n>
-    task: ""                      # when StartDemo.task is empty (then one of the two is needed)
-    robot: ""                     # DemoInfo.robot; empty: wam (kinesthetic), nao (skeleton)
-    demonstrator: ""              # when StartDemo.demonstrator is empty
-    state_topic: /joint_states    # kinesthetic input (sensor_msgs/JointState)
-    skeleton_topic: /skeleton     # skeleton input (lff_msgs/Skeleton)
-    view_topic: ~/nao_joint_states  # skeleton mode: each usable frame as NAO joints
-    # Throw refinement (002 Sect. IV), skeleton mode.
-    start_angle: 1.8              # elbow roll [rad] where the kept extension starts
-    end_angle: 0.5                # elbow roll [rad] where it ends
-    target_min: -2.08567          # RShoulderPitch [rad] of the most bent elbow
-    target_max: 2.08567           # RShoulderPitch [rad] of the most extended elbow
-    resample_rate: 30.0           # [Hz] of the refined throw
-    max_gap: 0.12                 # [s] longest gap between valid frames in the extension
-    min_samples: 5                # fewest valid frames in the extension
-    min_confidence: 0.5           # lowest tracking confidence of an arm joint used
-    interactive: false            # true: commands on stdin (s, x, l success|failure [mode], q)
-    use_sim_time: false
+    # bags go to <output_dir>/<task>_<YYYYmmdd-HHMMSS>_<n>; ~/label relabels only bags under it
+    output_dir: demos
+    # DemoInfo.task when StartDemo.task is empty (then one of the two is needed)
+    task: ""
+    # DemoInfo.robot; empty: wam (kinesthetic), nao (skeleton)
+    robot: ""
+    # DemoInfo.demonstrator when StartDemo gives none
+    demonstrator: ""
+    # kinesthetic input (sensor_msgs/JointState)
+    state_topic: /joint_states
+    # skeleton input (lff_msgs/Skeleton)
+    skeleton_topic: /skeleton
+    # skeleton mode: each usable frame mapped to NAO joints
+    view_topic: ~/nao_joint_states
+    # throw refinement: elbow roll where the kept extension starts [rad]
+    start_angle: 1.8
+    # throw refinement: elbow roll where it ends [rad]
+    end_angle: 0.5
+    # RShoulderPitch of the most bent elbow [rad]
+    target_min: -2.08567
+    # RShoulderPitch of the most extended elbow [rad]
+    target_max: 2.08567
+    # rate of the refined throw [Hz]
+    resample_rate: 30.0
+    # longest gap between valid frames in the extension [s]
+    max_gap: 0.12
+    # fewest valid frames in the extension
+    min_samples: 5
+    # lowest tracking confidence of an arm joint used
+    min_confidence: 0.5
+    # read commands from stdin (s, x, l success|failure [mode], q)
+    interactive: false

@@ -19,7 +19,7 @@ decided here, without ROS, so the node only translates messages:
 """
 from __future__ import annotations
 
-from lff_teach import validation
+from lff_common import validation
 from lff_teach.hand import GuidingHand
 
 

@@ -29,7 +29,7 @@ import mujoco
 import numpy as np
 from scipy import signal
 
-from lff_teach import validation
+from lff_common import validation
 
 from lff_sim_bridge.sim import Simulation
 from lff_sim_bridge.tasks.scripted import Attempt, ScriptedTask, minimum_jerk

@@ -23,8 +23,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lff_teach import validation
-from lff_teach.skeleton import ArmTrack, SkeletonFrame, track_right_arm
+from lff_common import validation
+from lff_common.bags import SkeletonFrame
+from lff_teach.skeleton import ArmTrack, track_right_arm
 
 #: NAO H25 V4 right-arm joint limits [rad] (shared/design/robots.md).
 NAO_RIGHT_ARM_LIMITS = {

@@ -17,7 +17,7 @@ import numpy as np
 from lff_sim_bridge.sim import Simulation
 from lff_sim_bridge.task import Outcome
 from lff_sim_bridge.tasks.scripted import check_one_joint_task, run_commands
-from lff_teach import validation
+from lff_common import validation
 
 
 def trajectory_commands(stamps: np.ndarray, positions: np.ndarray, dt: float) -> np.ndarray:

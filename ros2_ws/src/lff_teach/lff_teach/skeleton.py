@@ -39,7 +39,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from lff_teach import validation
+from lff_common import validation
+from lff_common.bags.records import SkeletonFrame
 
 #: The tracker joints Eqs. 1-4 need, in the order :func:`arm_angles` takes them.
 ARM_JOINTS = ("neck", "right_shoulder", "right_elbow", "right_hand")
@@ -50,52 +51,6 @@ NON_FINITE = "non-finite position"
 LOW_CONFIDENCE = "low confidence"
 DEGENERATE_LIMB = "degenerate limb"
 DROP_REASONS = (MISSING_JOINT, NON_FINITE, LOW_CONFIDENCE, DEGENERATE_LIMB)
-
-DEFAULT_FRAME_ID = "skeleton_sensor"
-
-
-@dataclass(frozen=True, eq=False)
-class SkeletonFrame:
-    """One frame of a tracked skeleton, as lff_msgs/Skeleton carries it.
-
-    Values are kept raw (a lost joint may hold NaN or zeros with confidence 0): judging them is
-    :func:`track_right_arm`'s job.
-
-    Parameters
-    ----------
-    stamp : capture time [s], >= 0
-    joint_names : tracker joint names, distinct (may be empty when nobody is tracked)
-    positions : (N, 3) joint positions [m] in the sensor frame, same order as ``joint_names``
-    confidence : (N,) tracking confidence per joint, 0 (lost) .. 1 (certain)
-    frame_id : the sensor frame's name
-    """
-
-    stamp: float
-    joint_names: tuple[str, ...]
-    positions: np.ndarray
-    confidence: np.ndarray
-    frame_id: str = DEFAULT_FRAME_ID
-
-    def __post_init__(self) -> None:
-        stamp = validation.real(self.stamp, "stamp")
-        if stamp < 0.0:
-            raise ValueError(f"stamp must be >= 0 s, got {stamp}")
-        object.__setattr__(self, "stamp", stamp)
-        names = tuple(self.joint_names)
-        if names:
-            validation.names(names, "joint_names")
-        object.__setattr__(self, "joint_names", names)
-        # A frame with nobody tracked may come with positions of shape (0,) rather than (0, 3).
-        positions = (np.zeros((0, 3)) if len(self.positions) == 0 else
-                     validation.float_array(self.positions, "positions", ndim=2, columns=3,
-                                            finite=False))
-        confidence = validation.float_array(self.confidence, "confidence", ndim=1, finite=False)
-        if positions.shape[0] != len(names) or confidence.shape[0] != len(names):
-            raise ValueError(f"positions {positions.shape} and confidence {confidence.shape} "
-                             f"must have one row per joint name ({len(names)})")
-        object.__setattr__(self, "positions", positions)
-        object.__setattr__(self, "confidence", confidence)
-        validation.text(self.frame_id, "frame_id")
 
 
 class ArmAngles(NamedTuple):

@@ -21,8 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lff_teach import validation
-from lff_teach.skeleton import SkeletonFrame
+from lff_common import validation
+from lff_common.bags.records import SkeletonFrame
 
 N_ACTORS = 12
 N_REPETITIONS = 3

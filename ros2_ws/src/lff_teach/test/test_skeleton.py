@@ -3,8 +3,9 @@ independent atan2 formulation; frames with unusable joints are dropped and count
 import numpy as np
 import pytest
 
+from lff_common.bags import SkeletonFrame
 from lff_teach.skeleton import (ARM_JOINTS, DEGENERATE_LIMB, LOW_CONFIDENCE, MISSING_JOINT,
-                                NON_FINITE, SkeletonFrame, arm_angles, track_right_arm)
+                                NON_FINITE, arm_angles, track_right_arm)
 
 NECK = np.array([0.1, 0.5, 2.5])
 SHOULDER = NECK + [0.2, 0.0, 0.0]  # the demonstrator's right is +x in the sensor frame

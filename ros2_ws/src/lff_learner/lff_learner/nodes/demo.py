@@ -16,7 +16,6 @@ import argparse
 import math
 import os
 import sys
-import threading
 import time
 from datetime import datetime
 from pathlib import Path
@@ -26,10 +25,12 @@ from rclpy.executors import SingleThreadedExecutor
 
 from lff_msgs.action import RunSession
 from lff_sim_bridge.task import get_task, task_names
+from lff_common.outcome import ExitCode, exit_code
+from lff_common.processes import ProcessGroup, ros2_run
+from lff_common.ros.goals import GoalSender
+from lff_common.ros.startup import spin_in_thread
 from lff_learner.model import METHODS
-from lff_learner.nodes.label import Labeller, prompt_label
-from lff_learner.nodes.goals import GoalSender
-from lff_learner.processes import ProcessGroup, ros2_run
+from lff_learner.ros.labels import Labeller, prompt_label
 from lff_learner.session import LABEL_MODES, SessionDirectory
 
 
@@ -44,7 +45,7 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     ap.add_argument("--labels", default="auto", choices=LABEL_MODES,
                     help="auto: the sim's task monitor labels trials; human: you do, here")
     ap.add_argument("--reward", action="store_true",
-                    help="reward-weighted fit and updates (000 Sect. 4.3)")
+                    help="reward-weighted fit and updates ([GB12] Sect. 4.3)")
     ap.add_argument("--realtime", action="store_true",
                     help="step the sim at wall-clock rate instead of lockstep")
     ap.add_argument("--seed", type=int, default=1, help="session seed (default 1)")
@@ -73,10 +74,10 @@ def main(args: list[str] | None = None) -> None:
     node = rclpy.create_node("demo")
     executor = SingleThreadedExecutor()
     executor.add_node(node)
-    threading.Thread(target=executor.spin, daemon=True).start()
+    spin_in_thread(executor)
     sender = GoalSender(node, executor, RunSession, "/trial_manager/run_session")
     labeller = Labeller(node) if opts.labels == "human" else None
-    status = 1
+    status = ExitCode.NOT_DONE
     with ProcessGroup(log_dir=session_dir / "logs") as group:
         try:
             group.start("sim", ros2_run("lff_sim_bridge", "sim", {
@@ -90,7 +91,7 @@ def main(args: list[str] | None = None) -> None:
             status = run_session(opts, sender, labeller, group, session)
         except KeyboardInterrupt:
             print("\ninterrupted: stopping the session and every node", flush=True)
-            status = 130
+            status = ExitCode.INTERRUPTED
         finally:
             executor.shutdown()
             node.destroy_node()
@@ -107,11 +108,13 @@ def run_session(opts: argparse.Namespace, sender: GoalSender, labeller: Labeller
             for proc in dead or group.processes:
                 print(f"--- {proc.name} (exit {proc.poll()}):\n{proc.log_text(4000)}")
             print("the nodes did not come up; see their logs above", file=sys.stderr)
-            return 2
+            return ExitCode.NOT_DONE
     goal = RunSession.Goal(task=opts.task, demo_bags=[str(Path(b).resolve())
                                                       for b in opts.demo_bags],
                            method=opts.method, max_trials=opts.max_trials,
-                           label_mode=opts.labels, reward_mode=opts.reward, seed=opts.seed,
+                           label_mode=opts.labels,
+                           reward_mode=RunSession.Goal.REWARD_ON if opts.reward
+                           else RunSession.Goal.REWARD_OFF, seed=opts.seed,
                            session_dir=str(session.path))
     t0 = time.monotonic()
     lines: list[str] = []
@@ -129,7 +132,7 @@ def run_session(opts: argparse.Namespace, sender: GoalSender, labeller: Labeller
     handle = sender.send(goal, feedback_callback=on_feedback)
     if handle is None or not handle.accepted:
         print("the trial manager refused the session", file=sys.stderr)
-        return 2
+        return ExitCode.NOT_DONE
     print(f"{'trial':>7} {'outcome':<24}{'reward':<13}{'exploration':<17}time", flush=True)
     result_future = sender.get_result_async(handle)
     try:
@@ -146,7 +149,7 @@ def run_session(opts: argparse.Namespace, sender: GoalSender, labeller: Labeller
             if dead:
                 print(f"node(s) exited unexpectedly: {', '.join(dead)}; their logs are in "
                       f"{session.path / 'logs'}", file=sys.stderr)
-                return 2
+                return ExitCode.NOT_DONE
     except KeyboardInterrupt:
         sender.cancel_goal_async(handle)
         _wait(result_future, 30)
@@ -155,7 +158,7 @@ def run_session(opts: argparse.Namespace, sender: GoalSender, labeller: Labeller
     print(result.message, flush=True)
     if session.plot_path.exists():
         print(f"state-velocity plot: {session.plot_path}", flush=True)
-    return 0 if result.message and not result.message.startswith("session failed") else 2
+    return exit_code(result.status)
 
 
 def _wait(future, timeout: float):

@@ -2,7 +2,7 @@
 
 It watches the trial manager's ``~/pending_label`` and, for each trial that waits, shows the sim's
 verdict and asks: success or failure, and how it compares with the previous trial (better / no
-change / worse, 000 Sect. 8), then calls ``~/label_trial``. Non-interactive use labels one trial
+change / worse, [GB12] Sect. 8), then calls ``~/label_trial``. Non-interactive use labels one trial
 and exits::
 
     ros2 run lff_learner label                        # prompt for every trial, Ctrl-C to quit
@@ -13,66 +13,15 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-import threading
-from typing import Callable
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-from rclpy.node import Node
 
-from lff_msgs.msg import TrialOutcome
+from lff_common.outcome import ExitCode
+from lff_common.ros.calls import PeerError
+from lff_common.ros.startup import spin_in_thread
+from lff_learner.ros.labels import GRADES, Labeller, prompt_label
 from lff_msgs.srv import LabelTrial
-from lff_learner.nodes.learner import STATUS_QOS
-from lff_teach.nodes.oneshot import PeerError, call
-
-GRADES = {"better": 1, "b": 1, "+": 1, "no change": 0, "same": 0, "n": 0, "": 0,
-          "worse": -1, "w": -1, "-": -1}
-
-
-def describe(pending: TrialOutcome) -> str:
-    verdict = "success" if pending.success else f"failure ({pending.failure_mode or '?'})"
-    reward = "" if math.isnan(pending.reward) else f", reward {pending.reward:.3f}"
-    return f"trial {pending.trial_id} of {pending.task} ended; the sim says {verdict}{reward}"
-
-
-def prompt_label(pending: TrialOutcome, ask: Callable[[str], str] = input,
-                 say: Callable[[str], None] = print) -> LabelTrial.Request:
-    """Ask a person for the label of a pending trial (blocking on ``ask``)."""
-    say(describe(pending))
-    while True:
-        answer = ask("  success? [y/n] ").strip().lower()
-        if answer in ("y", "yes", "n", "no"):
-            break
-        say("  please answer y or n")
-    while True:
-        grade = ask("  compared with the previous trial: [b]etter, [n]o change, [w]orse "
-                    "(Enter: no change) ").strip().lower()
-        if grade in GRADES:
-            break
-        say("  please answer b, n or w")
-    note = ask("  a note (Enter: none) ").strip()
-    return LabelTrial.Request(trial_id=pending.trial_id, success=answer.startswith("y"),
-                              grade=GRADES[grade], reward=math.nan, note=note)
-
-
-class Labeller:
-    """Client side of ~/label_trial and ~/pending_label of one trial manager."""
-
-    def __init__(self, node: Node, manager: str = "/trial_manager") -> None:
-        self.node = node
-        self.client = node.create_client(LabelTrial, f"{manager}/label_trial")
-        self.pending: TrialOutcome | None = None
-        self.arrived = threading.Event()
-        node.create_subscription(TrialOutcome, f"{manager}/pending_label", self._on_pending,
-                                 STATUS_QOS)
-
-    def _on_pending(self, msg: TrialOutcome) -> None:
-        self.pending = msg
-        self.arrived.set()
-
-    def send(self, request: LabelTrial.Request, timeout: float = 10.0) -> LabelTrial.Response:
-        """Send a label; PeerError when the trial manager is not there or does not answer."""
-        return call(self.client, request, timeout)
 
 
 def main(args: list[str] | None = None) -> None:
@@ -91,8 +40,8 @@ def main(args: list[str] | None = None) -> None:
     labeller = Labeller(node, opts.manager)
     executor = SingleThreadedExecutor()
     executor.add_node(node)
-    threading.Thread(target=executor.spin, daemon=True).start()
-    status = 0
+    spin_in_thread(executor)
+    status = ExitCode.DONE
     try:
         if opts.trial is not None:
             if not (opts.success or opts.failure):
@@ -101,7 +50,7 @@ def main(args: list[str] | None = None) -> None:
                 trial_id=opts.trial, success=opts.success, grade=GRADES[opts.grade],
                 reward=math.nan, note=opts.note))
             print(reply.message)
-            status = 0 if reply.ok else 1
+            status = ExitCode.DONE if reply.ok else ExitCode.NOT_AS_INTENDED
         else:
             print(f"waiting for trials of {opts.manager} to label (Ctrl-C to quit)")
             done: set[int] = set()
@@ -119,7 +68,7 @@ def main(args: list[str] | None = None) -> None:
         pass
     except PeerError as exc:
         print(exc, file=sys.stderr)
-        status = 1
+        status = ExitCode.NOT_DONE
     finally:
         executor.shutdown()
         node.destroy_node()

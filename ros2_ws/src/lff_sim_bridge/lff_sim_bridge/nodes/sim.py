@@ -1,12 +1,12 @@
 """The sim bridge node: the MuJoCo Simulation on ROS topics and services.
 
 ``ros2 run lff_sim_bridge sim --ros-args -p robot:=wam -p task:=flipup`` (node ``sim_bridge``;
-parameters in :data:`~lff_sim_bridge.nodes.sim_config.PARAMETERS` and config/sim.yaml).
+parameters in :data:`~lff_sim_bridge.config.PARAMETERS` and config/sim.yaml).
 
 - publishes ``/joint_states`` (sensor_msgs/JointState, every reported joint, position, velocity
   and effort, stamped with sim time) at every control period, ``/clock`` with it when
   ``publish_clock``, and ``/lff/trial_outcome`` (lff_msgs/TrialOutcome, label_source "auto",
-  :data:`OUTCOME_QOS`) once per trial when the task's verdict is in;
+  :data:`lff_common.interfaces.OUTCOME_QOS`) once per trial when the task's verdict is in;
 - subscribes ``command_topic`` (std_msgs/Float64MultiArray [rad/s] in controlled_joints order)
   and ``~/guide`` (sensor_msgs/JointState: name + effort [N m] on teach joints);
 - serves ``~/reset`` (lff_msgs/ResetSim) and ``~/pause`` (std_srvs/SetBool).
@@ -18,13 +18,10 @@ JointState preallocated and filled in place: it is the control loop's latency-cr
 from __future__ import annotations
 
 import array
+import sys
 
 import numpy as np
-import rclpy
-from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
@@ -33,19 +30,14 @@ from std_srvs.srv import SetBool
 from lff_msgs.msg import TrialOutcome
 from lff_msgs.srv import ResetSim
 
-from ..sim import JointStateSample
-from .bridge import SimBridge, TrialEnd
-from .sim_config import PARAMETERS, SimConfig
+from lff_common import interfaces
+from lff_common.ros.parameters import declare_parameters
+from lff_common.ros.qos import profile
+from lff_common.ros.startup import run_node
+from lff_sim_bridge.sim import JointStateSample
+from lff_sim_bridge.bridge import SimBridge, TrialEnd
+from lff_sim_bridge.config import PARAMETERS
 
-NODE_NAME = "sim_bridge"
-JOINT_STATES_TOPIC = "/joint_states"
-CLOCK_TOPIC = "/clock"
-OUTCOME_TOPIC = "/lff/trial_outcome"
-STATE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-"""/joint_states and /clock: reliable (sensor-data subscribers are compatible)."""
-OUTCOME_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
-"""/lff/trial_outcome: the last outcome is latched for late subscribers."""
 NS_PER_S = 1_000_000_000
 
 
@@ -59,14 +51,8 @@ class SimBridgeNode(Node):
     """
 
     def __init__(self) -> None:
-        super().__init__(NODE_NAME)
-        for name, spec in PARAMETERS.items():
-            # Dynamic typing: the node checks the values itself, so that -p rate:=500 (an
-            # int) is a rate, and an error names the parameter and what it expects.
-            self.declare_parameter(name, spec.default, ParameterDescriptor(
-                description=spec.description, dynamic_typing=True, read_only=True))
-        config = SimConfig.from_parameters(
-            {name: self.get_parameter(name).value for name in PARAMETERS})
+        super().__init__(interfaces.SIM_NODE)
+        config = declare_parameters(self, PARAMETERS)
         self._config = config
         self._bridge = SimBridge(config, self._publish_state, self._publish_outcome,
                                  self.get_logger())
@@ -78,17 +64,19 @@ class SimBridgeNode(Node):
             setattr(self._state, field, array.array("d", bytes(8 * len(names))))
             self._arrays.append(np.frombuffer(getattr(self._state, field), dtype=float))
         self._clock = Clock()
-        self._state_pub = self.create_publisher(JointState, JOINT_STATES_TOPIC, STATE_QOS)
-        self._clock_pub = (self.create_publisher(Clock, CLOCK_TOPIC, STATE_QOS)
+        self._state_pub = self.create_publisher(JointState, interfaces.JOINT_STATES,
+                                                profile(interfaces.STREAM))
+        self._clock_pub = (self.create_publisher(Clock, interfaces.CLOCK, profile(interfaces.STREAM))
                            if config.publish_clock else None)
-        self._outcome_pub = self.create_publisher(TrialOutcome, OUTCOME_TOPIC, OUTCOME_QOS)
+        self._outcome_pub = self.create_publisher(TrialOutcome, interfaces.TRIAL_OUTCOME,
+                                                  profile(interfaces.OUTCOME_QOS))
         # Best effort accepts every publisher, the learner's sensor-data commands included.
         self.create_subscription(Float64MultiArray, config.command_topic,
                                  lambda msg: self._bridge.command(msg.data),
-                                 qos_profile_sensor_data)
+                                 profile(interfaces.SENSOR_DATA))
         self.create_subscription(JointState, "~/guide",
                                  lambda msg: self._bridge.guide(msg.name, msg.effort),
-                                 qos_profile_sensor_data)
+                                 profile(interfaces.SENSOR_DATA))
         self.create_service(ResetSim, "~/reset", self._on_reset)
         self.create_service(SetBool, "~/pause", self._on_pause)
 
@@ -170,25 +158,17 @@ class SimBridgeNode(Node):
         return response
 
 
-def main(args: list[str] | None = None) -> int:
-    """Run the node until SIGINT; 1 when the parameters do not allow it to start."""
-    rclpy.init(args=args)
-    node = None
+def _make_node() -> SimBridgeNode:
+    node = SimBridgeNode()
     try:
-        try:
-            node = SimBridgeNode()
-            node.start()
-        except ValueError as err:
-            rclpy.logging.get_logger(NODE_NAME).error(f"cannot start: {err}")
-            return 1
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.close()
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+        node.start()
+    except ValueError:
+        node.destroy_node()
+        raise
+    return node
+
+
+def main(args: list[str] | None = None) -> None:
+    """Run the node until SIGINT; exit 2 when the parameters do not allow it to start."""
+    sys.exit(run_node(interfaces.SIM_NODE, _make_node, args,
+                      on_exit=SimBridgeNode.close))

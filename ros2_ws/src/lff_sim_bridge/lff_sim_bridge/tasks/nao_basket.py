@@ -16,7 +16,7 @@ extension, which the refinement keeps, is under way where it starts and ends), t
 much the same too (a little less than elsewhere at the release), so the ball's flight is set by
 a speed on which the throws disagree by about +-25 %. Rescaled into these 1.1 rad, the 34
 usable synthetic throws (``lff_teach.synthetic_skeleton``, seed 0) let go of it at
-2.4-5.6 rad/s and 12 of them land in the basket, 15 short, 7 long (``tools/human_throws.py``;
+2.4-5.6 rad/s and 12 of them land in the basket, 15 short, 7 long (the top-level ``tools/human_throws.py``;
 002 found 11 of its 34 in).
 Into a range ending at -1.3 rad they were all but one short: the refinement's time scale is the
 human's, so the narrower the range, the slower the throw.

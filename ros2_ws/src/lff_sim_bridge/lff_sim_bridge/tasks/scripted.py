@@ -174,7 +174,7 @@ class ScriptedTask(Task):
         return self.attempt(peak)
 
 
-def rollout(sim: Simulation, attempt: Attempt,
+def attempt_states(sim: Simulation, attempt: Attempt,
             seed: int | np.random.Generator | None = None) -> Iterator[JointStateSample]:
     """Run one scripted attempt in a Simulation of a 1-D task, one control period at a time.
 
@@ -230,7 +230,7 @@ def run_commands(sim: Simulation, commands: np.ndarray, min_steps: int = 0
 
 def play(sim: Simulation, attempt: Attempt,
          seed: int | np.random.Generator | None = None) -> Outcome:
-    """Run one scripted attempt to its verdict (:func:`rollout`) and return the outcome."""
-    for _ in rollout(sim, attempt, seed):
+    """Run one scripted attempt to its verdict (:func:`attempt_states`) and return the outcome."""
+    for _ in attempt_states(sim, attempt, seed):
         pass
     return sim.outcome()

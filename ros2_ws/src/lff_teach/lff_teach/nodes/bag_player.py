@@ -5,7 +5,7 @@ Node ``bag_player``; parameters in config/bag_player.yaml:
 
 - ``bag`` (required): the bag directory. A missing or damaged bag, a message type this build
   cannot import or a requested topic the bag lacks is logged as an error naming the file and the
-  reason, and the player exits 1.
+  reason, and the player exits 2.
 - ``rate`` (1.0): each message goes out when ``(log time - first log time) / rate`` has passed
   since playback started, measured against absolute deadlines (``time.perf_counter``), so
   sleeping late once does not delay everything after it. 0: no timing, as fast as the
@@ -49,10 +49,12 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.time import Time
 from rosgraph_msgs.msg import Clock
 
-from lff_teach.bags import BagError
-from lff_teach.nodes.oneshot import start_node
-from lff_teach.nodes.parameters import declare, declare_number, declare_string_array
-from lff_teach.nodes.playback import Playlist, PlayedTopic, load_playlist
+from lff_common.bags import BagError
+from lff_common.outcome import ExitCode
+from lff_common.ros.parameters import declare_parameters
+from lff_common.ros.startup import start_node
+from lff_teach.config import BAG_PLAYER
+from lff_teach.playback import Playlist, PlayedTopic, load_playlist
 
 CLOCK_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
 #: Longest single sleep: how soon the player notices a shutdown (Ctrl-C) while waiting.
@@ -108,26 +110,14 @@ class BagPlayer(Node):
     """
 
     def __init__(self) -> None:
-        super().__init__("bag_player")
-        self.bag = declare(self, "bag", "", "the rosbag2 directory to play (required)")
-        self.rate = declare_number(self, "rate", 1.0, "speed; 0: no timing, all at once")
-        self.loop = declare(self, "loop", False, "play again until Ctrl-C")
-        self.topics = declare_string_array(self, "topics", "topics to play; empty: all")
-        self.publish_clock = declare(self, "publish_clock", False, "publish /clock")
-        self.wait_for_subscribers = declare_number(
-            self, "wait_for_subscribers", 2.0,
-            "wait at most this long [s] for every topic to have a subscriber")
-        self.start_delay = declare_number(
-            self, "start_delay", 1.0, "then wait this long [s] before the first message")
+        super().__init__(BAG_PLAYER.node)
+        c = self.config = declare_parameters(self, BAG_PLAYER)
+        self.bag, self.rate, self.loop, self.topics = c.bag, c.rate, c.loop, list(c.topics)
+        self.publish_clock = c.publish_clock
+        self.wait_for_subscribers, self.start_delay = c.wait_for_subscribers, c.start_delay
         self.published = 0
         if not self.bag:
             raise ValueError("parameter bag is required: -p bag:=PATH (a rosbag2 directory)")
-        if self.rate < 0.0:
-            raise ValueError(f"parameter rate must be >= 0 (0: no timing), got "
-                             f"{self.rate}")
-        for name in ("wait_for_subscribers", "start_delay"):
-            if getattr(self, name) < 0.0:
-                raise ValueError(f"parameter {name} must be >= 0 s, got {getattr(self, name)}")
 
     def play(self) -> int:
         """Play the bag (once, or until shutdown when looping); the exit status."""
@@ -140,7 +130,7 @@ class BagPlayer(Node):
                           for name, topic in playlist.topics.items()}
         except ValueError as exc:  # BagError or an unknown message type
             log.error(str(exc) if isinstance(exc, BagError) else f"{self.bag}: {exc}")
-            return 1
+            return ExitCode.NOT_DONE
         clock = self.create_publisher(Clock, "/clock", CLOCK_QOS) if self.publish_clock else None
         self._await_subscribers([*publishers.values(), *([clock] if clock else [])])
         self._sleep_until(time.perf_counter() + self.start_delay)
@@ -165,14 +155,14 @@ class BagPlayer(Node):
             # Printed, not logged: after Ctrl-C the context is gone and /rosout with it.
             print(f"bag_player: stopped: {self.published} messages, {passes} full pass(es), "
                   f"{elapsed:.3f} s", file=sys.stderr, flush=True)
-            return 0
+            return ExitCode.DONE
         deadline = time.monotonic() + FLUSH_TIMEOUT_S
         acknowledged = all([publisher.wait_for_all_acked(
             Duration(seconds=max(deadline - time.monotonic(), 0.0)))
             for publisher in publishers.values()])  # a list: wait on every one
         log.info(f"done: {self.published} messages in {passes} pass(es), {elapsed:.3f} s; "
                  f"{'all' if acknowledged else 'not all'} acknowledged by the subscribers")
-        return 0
+        return ExitCode.DONE
 
     def _await_subscribers(self, publishers: list[Publisher]) -> None:
         deadline = time.monotonic() + self.wait_for_subscribers
@@ -207,13 +197,13 @@ class BagPlayer(Node):
 
 def main(args: list[str] | None = None) -> int:
     rclpy.init(args=args)
-    node = start_node("bag_player", BagPlayer)
+    node = start_node(BAG_PLAYER.node, BagPlayer)
     if node is None:
-        return 1
+        return ExitCode.NOT_DONE
     try:
         return node.play()
     except KeyboardInterrupt:
-        return 0
+        return ExitCode.DONE
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

@@ -38,7 +38,7 @@ from typing import Any
 
 import rclpy
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool
 
@@ -50,17 +50,17 @@ from lff_sim_bridge.tasks.scripted import ScriptedTask
 from lff_teach.guiding import GuidingLoop
 from lff_teach.hand import (GuidingHand, HandGains, HandMotion, Variability, joint_inertia,
                             plan_motion)
-from lff_teach.nodes.oneshot import PeerError, call, run_once, stamp_ns, wait_for_match
-from lff_teach.nodes.parameters import declare, declare_number
+from lff_common import interfaces
+from lff_common.ros.calls import PeerError, call, stamp_ns, wait_for_match
+from lff_common.ros.parameters import declare_parameters
+from lff_common.ros.qos import profile
+from lff_common.ros.startup import run_once
+from lff_teach.config import DEMONSTRATOR
 
-NODE_NAME = "demonstrator"
 #: /joint_states as the sim publishes it (reliable; depth for a burst while the loop is busy).
 STATE_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
 #: ~/guide: the sim subscribes best effort; reliable publishing matches it.
-GUIDE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-#: /lff/trial_outcome is latched by the sim.
-OUTCOME_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+GUIDE_QOS = profile(interfaces.EVENTS)
 
 
 class DemonstrationFailed(PeerError):
@@ -77,54 +77,19 @@ class Demonstrator(Node):
     """
 
     def __init__(self) -> None:
-        super().__init__(NODE_NAME)
-        defaults = Variability()
-        task_name = declare(self, "task", "flipup", "task to demonstrate (a scripted 1-D task)")
-        self.kind = declare(self, "kind", "too_little",
-                            "the attempt aimed at: one of the task's failure modes, or success")
-        self.seed = declare(self, "seed", 0, "seed of this demonstration's variability (>= 0)")
+        super().__init__(DEMONSTRATOR.node)
+        c = self.config = declare_parameters(self, DEMONSTRATOR)
+        self.kind, self.seed, self.state_topic = c.kind, c.seed, c.state_topic
+        self.teach_node, self.demonstrator, self.trial_id = c.teach_node, c.demonstrator, \
+            c.trial_id
+        self.tail, self.lockstep, self.max_rate = c.tail, c.lockstep, c.max_rate
+        self.settle, self.timeout = c.settle, c.timeout
         self.variability = Variability(
-            peak_spread=declare_number(self, "peak_spread", defaults.peak_spread,
-                                       "relative half-width of the peak-velocity scale"),
-            amplitude_spread=declare_number(self, "amplitude_spread", defaults.amplitude_spread,
-                                            "relative half-width of the motion's extent"),
-            onset=declare_number(self, "onset", defaults.onset,
-                                 "rest before the motion starts [s]"),
-            timing_jitter=declare_number(self, "timing_jitter", defaults.timing_jitter,
-                                         "up to this much more rest [s]"),
-            tremor_amplitude=declare_number(self, "tremor_amplitude", defaults.tremor_amplitude,
-                                            "RMS tremor [rad] of the free joint"),
-            tremor_band=(declare_number(self, "tremor_low", defaults.tremor_band[0],
-                                        "lowest tremor frequency [Hz]"),
-                         declare_number(self, "tremor_high", defaults.tremor_band[1],
-                                        "highest tremor frequency [Hz]")))
-        frequency = declare_number(self, "hand_frequency", 4.0,
-                                   "natural frequency of the hand's position loop [Hz]")
-        damping_ratio = declare_number(self, "hand_damping_ratio", 0.9,
-                                       "damping ratio of the hand's position loop")
-        sim_node = declare(self, "sim_node", "sim_bridge", "the sim bridge node's name")
-        self.state_topic = declare(self, "state_topic", "/joint_states",
-                                   "the sim's sensor_msgs/JointState")
-        guide_topic = declare(self, "guide_topic", "", "guide torques (sensor_msgs/JointState);"
-                              " empty: /<sim_node>/guide")
-        outcome_topic = declare(self, "outcome_topic", "/lff/trial_outcome",
-                                "the sim's lff_msgs/TrialOutcome")
-        self.teach_node = declare(self, "teach_node", "teach",
-                                  "teach node to record with; empty: do not record")
-        self.demonstrator = declare(self, "demonstrator", "",
-                                    "DemoInfo.demonstrator; empty: scripted-hand-<seed>")
-        self.trial_id = declare(self, "trial_id", 1, "trial id the sim stamps on its verdict")
-        self.tail = declare_number(self, "tail", 0.2, "guiding after the verdict [s]")
-        self.lockstep = declare(self, "lockstep", True, "the sim steps once per guide message "
-                                "(lockstep mode): anything else fails the demonstration")
-        self.max_rate = declare_number(self, "max_rate", 1000.0, "most guides per second of "
-                                       "wall time (lockstep: control periods per second)")
-        self.settle = declare_number(self, "settle", 0.2, "wall time [s] the teach node gets to "
-                                     "write the last states before the take is stopped")
-        self.timeout = declare_number(self, "timeout", 60.0,
-                                      "wall time [s] for each wait (services, the demonstration)")
-        self._check_parameters()
-
+            peak_spread=c.peak_spread, amplitude_spread=c.amplitude_spread, onset=c.onset,
+            timing_jitter=c.timing_jitter, tremor_amplitude=c.tremor_amplitude,
+            tremor_band=(c.tremor_low, c.tremor_high))
+        task_name, sim_node, guide_topic = c.task, c.sim_node, c.guide_topic
+        frequency, damping_ratio = c.hand_frequency, c.hand_damping_ratio
         self.task = get_task(task_name)
         if not isinstance(self.task, ScriptedTask):
             raise ValueError(f"parameter task: {task_name} has no scripted reference attempts")
@@ -150,7 +115,8 @@ class Demonstrator(Node):
         self._guide = self.create_publisher(JointState, guide_topic or f"{prefix}/guide",
                                             GUIDE_QOS)
         self._guide_msg = JointState(name=[self.task.joint], effort=[0.0])
-        self.create_subscription(TrialOutcome, outcome_topic, self._on_outcome, OUTCOME_QOS)
+        self.create_subscription(TrialOutcome, c.outcome_topic, self._on_outcome,
+                                 profile(interfaces.OUTCOME_QOS))
         self._states = self.create_subscription(JointState, self.state_topic, self._on_state,
                                                 STATE_QOS)
         self._reset = self.create_client(ResetSim, f"{prefix}/reset")
@@ -160,15 +126,6 @@ class Demonstrator(Node):
             self._start = self.create_client(StartDemo, f"{teach}/start")
             self._stop = self.create_client(StopDemo, f"{teach}/stop")
             self._label = self.create_client(LabelDemo, f"{teach}/label")
-
-    def _check_parameters(self) -> None:
-        if isinstance(self.seed, bool) or self.seed < 0:
-            raise ValueError(f"parameter seed must be an int >= 0, got {self.seed}")
-        if self.trial_id < 0 or self.trial_id > 2**32 - 1:
-            raise ValueError(f"parameter trial_id must be a uint32, got {self.trial_id}")
-        for name in ("tail", "timeout", "max_rate", "settle"):
-            if getattr(self, name) <= 0.0:
-                raise ValueError(f"parameter {name} must be > 0, got {getattr(self, name)}")
 
     # -- the 500 Hz path -----------------------------------------------------------------------
 
@@ -333,4 +290,4 @@ def describe_outcome(outcome: TrialOutcome) -> str:
 
 def main(args: list[str] | None = None) -> int:
     """One demonstration; the exit status of the module docstring."""
-    return run_once(NODE_NAME, Demonstrator, Demonstrator.demonstrate, args)
+    return run_once(DEMONSTRATOR.node, Demonstrator, Demonstrator.demonstrate, args)

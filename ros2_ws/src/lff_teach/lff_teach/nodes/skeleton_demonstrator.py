@@ -33,14 +33,16 @@ from sensor_msgs.msg import JointState
 
 from lff_msgs.msg import Skeleton
 from lff_msgs.srv import StartDemo, StopDemo
-from lff_teach.bags import SKELETON_TOPIC, SKELETON_TYPE, skeleton_message
-from lff_teach.nodes.oneshot import call, run_once, stamp_ns, wait_for_match
-from lff_teach.nodes.parameters import declare, declare_number
-from lff_teach.skeleton import SkeletonFrame, track_right_arm
+from lff_common.bags import SKELETON_TOPIC, SKELETON_TYPE, skeleton_message
+from lff_common.bags import SkeletonFrame
+from lff_common.ros.calls import call, stamp_ns, wait_for_match
+from lff_common.ros.parameters import declare_parameters
+from lff_common.ros.startup import run_once
+from lff_teach.config import SKELETON_DEMONSTRATOR
+from lff_teach.skeleton import track_right_arm
 from lff_teach.synthetic_skeleton import N_ACTORS, N_REPETITIONS, throw_over_head
-from lff_teach.typestore import typestore
+from lff_common.bags.typestore import typestore
 
-NODE_NAME = "skeleton_demonstrator"
 SKELETON_QOS = QoSProfile(depth=100)
 VIEW_QOS = QoSProfile(depth=100)
 VIEW_TOLERANCE_NS = 1000
@@ -57,37 +59,13 @@ class SkeletonDemonstrator(Node):
     """
 
     def __init__(self) -> None:
-        super().__init__(NODE_NAME)
-        self.seed = declare(self, "seed", 0, "seed of the synthetic actors and throws (>= 0)")
-        actor = declare(self, "actor", 0, f"actor 1-{N_ACTORS}; 0: every actor")
-        repetition = declare(self, "repetition", 0,
-                             f"repetition 1-{N_REPETITIONS}; 0: every repetition")
-        self.topic = declare(self, "topic", SKELETON_TOPIC, "where the frames go")
-        self.task = declare(self, "task", "nao_basket", "StartDemo.task")
-        self.teach_node = declare(self, "teach_node", "teach",
-                                  "teach node taking one take per throw; empty: just stream")
-        view_topic = declare(self, "view_topic", "", "the teach node's mapped frames; empty: "
-                             "/<teach_node>/nao_joint_states")
-        self.stamp_origin = declare_number(self, "stamp_origin", 0.0,
-                                           "0: stamp frames with the clock; > 0: origin [s] "
-                                           "of the throw's own time")
-        self.min_confidence = declare_number(self, "min_confidence", 0.5,
-                                             "the teach node's: which frames it maps")
-        self.settle = declare_number(self, "settle", 1.0, "longest wait [s] for the teach node "
-                                     "to map the last frame before the stop")
-        self.timeout = declare_number(self, "timeout", 30.0,
-                                      "wall time [s] for each wait (subscribers, services)")
-        for name, value, limit in (("actor", actor, N_ACTORS),
-                                   ("repetition", repetition, N_REPETITIONS)):
-            if isinstance(value, bool) or not 0 <= value <= limit:
-                raise ValueError(f"parameter {name} must be 0 (all) or 1-{limit}, got {value}")
-        if isinstance(self.seed, bool) or self.seed < 0:
-            raise ValueError(f"parameter seed must be an int >= 0, got {self.seed}")
-        if self.stamp_origin < 0.0:
-            raise ValueError(f"parameter stamp_origin must be >= 0, got {self.stamp_origin}")
-        for name in ("settle", "timeout"):
-            if getattr(self, name) <= 0.0:
-                raise ValueError(f"parameter {name} must be > 0, got {getattr(self, name)}")
+        super().__init__(SKELETON_DEMONSTRATOR.node)
+        c = self.config = declare_parameters(self, SKELETON_DEMONSTRATOR)
+        self.seed, self.topic, self.task, self.teach_node = c.seed, c.topic, c.task, \
+            c.teach_node
+        self.stamp_origin, self.min_confidence = c.stamp_origin, c.min_confidence
+        self.settle, self.timeout = c.settle, c.timeout
+        actor, repetition, view_topic = c.actor, c.repetition, c.view_topic
         self.throws = [(a, r) for a in ([actor] if actor else range(1, N_ACTORS + 1))
                        for r in ([repetition] if repetition else range(1, N_REPETITIONS + 1))]
 
@@ -176,4 +154,4 @@ class SkeletonDemonstrator(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Stream the selected throws; the exit status of the module docstring."""
-    return run_once(NODE_NAME, SkeletonDemonstrator, SkeletonDemonstrator.run, args)
+    return run_once(SKELETON_DEMONSTRATOR.node, SkeletonDemonstrator, SkeletonDemonstrator.run, args)

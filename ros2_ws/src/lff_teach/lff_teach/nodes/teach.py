@@ -2,7 +2,7 @@
 
 Node ``teach``; parameters in config/teach.yaml. Services ``~/start`` (lff_msgs/StartDemo),
 ``~/stop`` (StopDemo) and ``~/label`` (LabelDemo); ``teach_ctl`` calls them from the shell and
-``interactive:=true`` reads commands from stdin (:mod:`lff_teach.nodes.teach_prompt`).
+``interactive:=true`` reads commands from stdin (:mod:`lff_teach.teach_prompt`).
 
 - kinesthetic: subscribes ``state_topic`` (sensor_msgs/JointState, raw CDR, best effort so any
   publisher matches, depth 1000: 2 s at 500 Hz) and records every message byte for byte.
@@ -11,7 +11,7 @@ Node ``teach``; parameters in config/teach.yaml. Services ``~/start`` (lff_msgs/
   angles and, at stop, the refined RShoulderPitch throw.
 
 What goes into a bag, how takes are named and when one is kept:
-:mod:`lff_teach.nodes.teach_session`.
+:mod:`lff_teach.teach_session`.
 """
 from __future__ import annotations
 
@@ -27,18 +27,22 @@ from sensor_msgs.msg import JointState
 
 from lff_msgs.msg import Skeleton
 from lff_msgs.srv import LabelDemo, StartDemo, StopDemo
-from lff_teach.bags import JOINT_STATES_TOPIC, SKELETON_TOPIC, seconds_to_ns
-from lff_teach.nodes.oneshot import start_node
-from lff_teach.nodes.parameters import declare, declare_number, declare_string_array
-from lff_teach.nodes.teach_prompt import HELP, PROMPT, parse_command
-from lff_teach.nodes.teach_session import NAO_ARM_JOINTS, Reply, TeachConfig, TeachSession
-from lff_teach.refinement import NAO_RIGHT_ARM_LIMITS, THROW_JOINT, ThrowRefinement
+from lff_common.bags import seconds_to_ns
+from lff_common import interfaces
+from lff_common.outcome import ExitCode
+from lff_common.ros.parameters import declare_parameters
+from lff_common.ros.qos import profile
+from lff_common.ros.startup import start_node
+from lff_teach.config import TEACH
+from lff_teach.teach_prompt import HELP, PROMPT, parse_command
+from lff_teach.teach_session import NAO_ARM_JOINTS, Reply, TeachConfig, TeachSession
+from lff_teach.refinement import ThrowRefinement
 
 #: Incoming streams: best effort matches reliable and best-effort publishers alike; the depth
 #: absorbs a stalled executor (a bag being closed or relabelled) without losing samples.
-STATE_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT)
+STATE_QOS = profile(interfaces.TEACH_STREAM)
 SKELETON_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT)
-VIEW_QOS = QoSProfile(depth=10)
+VIEW_QOS = profile(interfaces.EVENTS)
 
 
 class TeachNode(Node):
@@ -51,45 +55,17 @@ class TeachNode(Node):
     """
 
     def __init__(self) -> None:
-        super().__init__("teach")
-        limits = NAO_RIGHT_ARM_LIMITS[THROW_JOINT]
-        defaults = ThrowRefinement()
-        mode = declare(self, "mode", "kinesthetic", "kinesthetic | skeleton")
+        super().__init__(TEACH.node)
+        c = declare_parameters(self, TEACH)
         refinement = ThrowRefinement(
-            start_angle=declare_number(self, "start_angle", defaults.start_angle,
-                                       "elbow roll [rad] where the kept extension starts"),
-            end_angle=declare_number(self, "end_angle", defaults.end_angle,
-                                     "elbow roll [rad] where it ends"),
-            target=(declare_number(self, "target_min", limits[0],
-                                   f"{THROW_JOINT} [rad] of the most bent elbow"),
-                    declare_number(self, "target_max", limits[1],
-                                   f"{THROW_JOINT} [rad] of the most extended elbow")),
-            rate=declare_number(self, "resample_rate", defaults.rate,
-                                "rate [Hz] of the refined throw"),
-            max_gap=declare_number(self, "max_gap", defaults.max_gap,
-                                   "longest gap [s] between valid frames in the extension"),
-            min_samples=declare(self, "min_samples", defaults.min_samples,
-                                "fewest valid frames in the extension"),
-            min_confidence=declare_number(self, "min_confidence", defaults.min_confidence,
-                                          "lowest tracking confidence of an arm joint used"))
-        state_topic = declare(self, "state_topic", JOINT_STATES_TOPIC,
-                              "sensor_msgs/JointState to record (kinesthetic)")
-        self.config = TeachConfig(
-            mode=mode,
-            output_dir=declare(self, "output_dir", "demos", "directory of the bags"),
-            joints=declare_string_array(self, "joints", "joints demonstrated, in the "
-                                        "learner's order; empty: every joint (kinesthetic)"),
-            task=declare(self, "task", "", "task name when StartDemo gives none"),
-            robot=declare(self, "robot", "", "robot model; empty: wam (kinesthetic), nao"),
-            demonstrator=declare(self, "demonstrator", "",
-                                 "who demonstrates when StartDemo gives none"),
-            refinement=refinement, state_topic=state_topic)
-        skeleton_topic = declare(self, "skeleton_topic", SKELETON_TOPIC,
-                                 "lff_msgs/Skeleton frames (skeleton mode)")
-        view_topic = declare(self, "view_topic", "~/nao_joint_states",
-                             "the mapped NAO joints, for viewing (skeleton mode)")
-        self.interactive = declare(self, "interactive", False, "read commands from stdin")
-
+            start_angle=c.start_angle, end_angle=c.end_angle,
+            target=(c.target_min, c.target_max), rate=c.resample_rate, max_gap=c.max_gap,
+            min_samples=c.min_samples, min_confidence=c.min_confidence)
+        self.config = TeachConfig(mode=c.mode, output_dir=c.output_dir, joints=list(c.joints),
+                                  task=c.task, robot=c.robot, demonstrator=c.demonstrator,
+                                  refinement=refinement, state_topic=c.state_topic)
+        state_topic, skeleton_topic, view_topic = c.state_topic, c.skeleton_topic, c.view_topic
+        self.interactive = c.interactive
         self.session = TeachSession(self.config, log_error=self.get_logger().error)
         self.create_service(StartDemo, "~/start", self._on_start)
         self.create_service(StopDemo, "~/stop", self._on_stop)
@@ -198,9 +174,9 @@ def run_prompt(node: TeachNode) -> None:
 
 def main(args: list[str] | None = None) -> int:
     rclpy.init(args=args)
-    node = start_node("teach", TeachNode)
+    node = start_node(TEACH.node, TeachNode)
     if node is None:
-        return 1
+        return ExitCode.NOT_DONE
     # Single-threaded: rclpy's multi-threaded executor spent more than a core on a 300 Hz
     # stream and fell behind it (measured); this one takes it at a few percent.
     executor = SingleThreadedExecutor()
@@ -219,4 +195,4 @@ def main(args: list[str] | None = None) -> int:
         executor.shutdown()
         node.destroy_node()
         rclpy.try_shutdown()
-    return 0
+    return ExitCode.DONE

@@ -1,0 +1,45 @@
+"""Bag I/O: the one store of data.
+
+One demonstration or trial is one rosbag2 directory (metadata.yaml version 9 and one .mcap
+file), written with rosbags and readable by ``ros2 bag info/play`` (Jazzy, lff_msgs sourced) and
+by the ``mcap`` + ``mcap-ros2-support`` readers. Topics: /joint_states (sensor_msgs/JointState)
+as recorded; /skeleton (lff_msgs/Skeleton) raw for skeleton demonstrations; one message on
+/lff/demo_info (lff_msgs/DemoInfo) with the label; any other topic as recorded.
+
+Writing: :class:`BagRecorder` (incremental, for nodes; raw CDR bytes or type-store messages),
+:func:`write_demo_bag` (arrays in, a complete bag out), :func:`rewrite_demo_info`
+(relabel). Reading: :func:`read_bag` (every message, decoded) and :func:`read_demo_bag`
+(arrays and the label). Every failure is a :class:`BagError` reading ``"<path>: <reason>"``.
+:mod:`~lff_common.bags.typestore` knows the message types (Jazzy's and lff_msgs'),
+:mod:`~lff_common.bags.info` summarises a bag like ``ros2 bag info``.
+"""
+from lff_common.bags.errors import BagError
+from lff_common.bags.layout import (DEMO_INFO_TOPIC, DEMO_INFO_TYPE, DEMO_KINDS,
+                                   FLOAT64_MULTI_ARRAY_TYPE, JOINT_STATE_TYPE,
+                                   JOINT_STATES_TOPIC, SKELETON_TOPIC, SKELETON_TYPE,
+                                   TOPIC_TYPES, TRIAL_OUTCOME_TOPIC, TRIAL_OUTCOME_TYPE)
+from lff_common.bags.messages import (demo_info_data, demo_info_message,
+                                     float64_multi_array_message, header_message,
+                                     header_stamp_ns,
+                                     joint_state_message, seconds_to_ns, skeleton_frame,
+                                     skeleton_message, time_message, time_seconds,
+                                     trial_outcome_data, trial_outcome_message)
+from lff_common.bags.reader import BagContents, DemoBag, read_bag, read_demo_bag
+from lff_common.bags.records import (DEFAULT_FRAME_ID, DemoInfoData, JointStates, SkeletonFrame,
+                                     TrialOutcomeData)
+from lff_common.bags.recorder import (PARTIAL_SUFFIX, QOS_LATCHED, QOS_RELIABLE, QOS_SENSOR_DATA,
+                                     BagRecorder, offered_qos, write_demo_bag)
+from lff_common.bags.relabel import rewrite_demo_info
+
+__all__ = [
+    "BagContents", "BagError", "BagRecorder", "DEFAULT_FRAME_ID", "DEMO_INFO_TOPIC", "DEMO_INFO_TYPE", "DEMO_KINDS",
+    "DemoInfoData", "DemoBag", "FLOAT64_MULTI_ARRAY_TYPE", "JOINT_STATES_TOPIC",
+    "JOINT_STATE_TYPE", "JointStates", "PARTIAL_SUFFIX", "QOS_LATCHED", "QOS_RELIABLE",
+    "QOS_SENSOR_DATA", "SKELETON_TOPIC", "SKELETON_TYPE", "SkeletonFrame", "TOPIC_TYPES", "TRIAL_OUTCOME_TOPIC",
+    "TRIAL_OUTCOME_TYPE", "TrialOutcomeData", "demo_info_data", "demo_info_message",
+    "float64_multi_array_message", "header_message", "header_stamp_ns", "joint_state_message",
+    "offered_qos",
+    "read_bag", "read_demo_bag", "rewrite_demo_info", "seconds_to_ns", "skeleton_frame",
+    "skeleton_message", "time_message", "time_seconds", "trial_outcome_data",
+    "trial_outcome_message", "write_demo_bag",
+]

@@ -1,0 +1,33 @@
+"""What a demonstration or trial bag holds: its topics and their message types.
+
+One demonstration or trial is one rosbag2 directory (metadata.yaml version 9 and one MCAP file).
+"""
+from __future__ import annotations
+
+from lff_common import interfaces
+
+#: metadata.yaml version written (ROS 2 Jazzy's) and the newest one read.
+ROSBAG2_VERSION = 9
+
+JOINT_STATES_TOPIC = interfaces.JOINT_STATES
+SKELETON_TOPIC = interfaces.SKELETON
+DEMO_INFO_TOPIC = interfaces.DEMO_INFO
+TRIAL_OUTCOME_TOPIC = interfaces.TRIAL_OUTCOME
+
+JOINT_STATE_TYPE = "sensor_msgs/msg/JointState"
+SKELETON_TYPE = "lff_msgs/msg/Skeleton"
+DEMO_INFO_TYPE = "lff_msgs/msg/DemoInfo"
+TRIAL_OUTCOME_TYPE = "lff_msgs/msg/TrialOutcome"
+FLOAT64_MULTI_ARRAY_TYPE = "std_msgs/msg/Float64MultiArray"
+
+#: The type each well-known topic must have; a bag holding another type there is rejected.
+TOPIC_TYPES = {
+    JOINT_STATES_TOPIC: JOINT_STATE_TYPE,
+    SKELETON_TOPIC: SKELETON_TYPE,
+    DEMO_INFO_TOPIC: DEMO_INFO_TYPE,
+    TRIAL_OUTCOME_TOPIC: TRIAL_OUTCOME_TYPE,
+}
+
+#: DemoInfo.kind values: a person's kinesthetic or skeleton demonstration, or a robot trial of a
+#: learning session (trial bags carry a DemoInfo too, so a model can be rebuilt from bags alone).
+DEMO_KINDS = ("kinesthetic", "skeleton", "trial")

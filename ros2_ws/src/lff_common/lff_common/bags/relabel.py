@@ -1,0 +1,63 @@
+"""Relabel a recorded demonstration: rewrite its bag with a new /lff/demo_info message."""
+from __future__ import annotations
+
+from os import PathLike
+from pathlib import Path
+
+from rosbags.interfaces import ConnectionExtRosbag2
+
+from lff_common.bags.layout import DEMO_INFO_TOPIC, DEMO_INFO_TYPE
+from lff_common.bags.messages import demo_info_message
+from lff_common.bags.reader import open_reader, read_demo_bag
+from lff_common.bags.records import DemoInfoData
+from lff_common.bags.recorder import QOS_LATCHED, BagRecorder
+
+
+def rewrite_demo_info(path: str | PathLike[str], info: DemoInfoData) -> Path:
+    """Replace the label of the demonstration bag at ``path`` (LabelDemo's "rewrites its
+    DemoInfo").
+
+    Every other message is copied byte for byte with its log time and its topic's QoS; the old
+    /lff/demo_info messages are dropped and ``info`` is written once, at the old label's log
+    time (or after the last message when the bag had none). The new bag replaces the old one
+    in one rename, so readers see either the old or the new label, never a half-written bag.
+
+    Parameters
+    ----------
+    path : an existing demonstration bag (it must read as one: see ``read_demo_bag``)
+    info : the new label; its joints must be in the bag's /joint_states
+
+    Returns
+    -------
+    Path
+        the bag directory
+
+    Raises
+    ------
+    BagError
+        the bag does not read as a demonstration, or lacks ``info.joints``
+    """
+    if not isinstance(info, DemoInfoData):
+        raise ValueError(f"info must be a DemoInfoData, got {type(info).__name__}")
+    demo = read_demo_bag(path)
+    demo.select(info.joints)
+    bag_path = demo.path
+    with BagRecorder(bag_path, overwrite=True) as bag, open_reader(bag_path) as (reader, _):
+        label_time = None
+        end = 0
+        for connection in reader.connections:
+            if connection.topic == DEMO_INFO_TOPIC:
+                continue
+            ext = connection.ext
+            qos = ext.offered_qos_profiles if isinstance(ext, ConnectionExtRosbag2) else []
+            bag.add_topic(connection.topic, connection.msgtype, qos=qos)
+        for connection, timestamp, data in reader.messages():
+            end = max(end, timestamp)
+            if connection.topic == DEMO_INFO_TOPIC:
+                label_time = timestamp
+            else:
+                bag.write(connection.topic, timestamp, data)
+        bag.add_topic(DEMO_INFO_TOPIC, DEMO_INFO_TYPE, qos=QOS_LATCHED)
+        bag.write_message(DEMO_INFO_TOPIC, end if label_time is None else label_time,
+                          demo_info_message(info))
+    return bag_path

@@ -1,0 +1,80 @@
+"""The names the nodes talk by and the QoS each stream needs, in one place. ROS-free.
+
+Topic, service and action names are the defaults every node's parameters start from; a QoS is
+described as plain data (:class:`Qos`) so the bag store can record it and
+:func:`lff_common.ros.qos.profile` can make the rclpy profile of it.
+
+Who publishes what (the defaults)::
+
+    sim_bridge     /joint_states, /clock, /lff/trial_outcome;   ~/reset, ~/pause, ~/guide
+    learner        /velocity_controller/commands, ~/status, ~/trial_summary;
+                   ~/fit, ~/query_velocity, ~/start_trial, ~/stop_trial, ~/update
+    trial_manager  ~/trial_outcome, ~/pending_label;  ~/run_session (action), ~/label_trial
+    teach          ~/nao_joint_states (skeleton mode);  ~/start, ~/stop, ~/label
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+# -- topics ---------------------------------------------------------------------------------
+JOINT_STATES = "/joint_states"
+"""sensor_msgs/JointState of every reported joint, stamped with sim (or robot) time."""
+VELOCITY_COMMANDS = "/velocity_controller/commands"
+"""std_msgs/Float64MultiArray velocity commands [rad/s], in the learner's ``joints`` order (the
+ros2_control JointGroupVelocityController convention)."""
+CLOCK = "/clock"
+TRIAL_OUTCOME = "/lff/trial_outcome"
+"""lff_msgs/TrialOutcome of the sim's task monitor (label_source "auto")."""
+DEMO_INFO = "/lff/demo_info"
+"""lff_msgs/DemoInfo: the label inside every demonstration and trial bag."""
+SKELETON = "/skeleton"
+"""lff_msgs/Skeleton frames of a skeleton tracker."""
+
+# -- nodes (default names) ------------------------------------------------------------------
+SIM_NODE = "sim_bridge"
+LEARNER_NODE = "learner"
+TRIAL_MANAGER_NODE = "trial_manager"
+TEACH_NODE = "teach"
+
+
+def endpoint(node: str, name: str) -> str:
+    """The absolute name of a node's private topic or service: ``/learner`` + ``fit``."""
+    return f"/{node.strip('/')}/{name}"
+
+
+# -- QoS ------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Qos:
+    """A keep-last QoS profile as plain data.
+
+    Attributes
+    ----------
+    reliable : reliable (True) or best effort (False)
+    depth : history depth
+    latched : transient local (a late subscriber gets the last ``depth`` messages)
+    """
+
+    reliable: bool
+    depth: int
+    latched: bool = False
+
+
+SENSOR_DATA = Qos(reliable=False, depth=5)
+"""rclpy's sensor-data profile: the 500 Hz control loop's states and commands, where a late
+sample is worth nothing."""
+STREAM = Qos(reliable=True, depth=10)
+"""What publishers of /joint_states and /clock offer: reliable, so a reliable recorder hears them
+and sensor-data subscribers match as well."""
+LATCHED = Qos(reliable=True, depth=1, latched=True)
+"""The last value for late subscribers: model status, trial summaries, outcomes, labels."""
+RECORD = Qos(reliable=False, depth=2000)
+"""A recorder that must not lose a state while its Python thread is busy (a bag chunk being
+compressed takes milliseconds against ~3000 lockstep states/s); best effort, so every
+publisher matches."""
+TEACH_STREAM = Qos(reliable=False, depth=1000)
+"""The teach node's recording subscription: 2 s at 500 Hz."""
+EVENTS = Qos(reliable=True, depth=10)
+"""Ordinary reliable events (labelled trial outcomes, views)."""
+
+STATUS_QOS = LATCHED
+OUTCOME_QOS = LATCHED

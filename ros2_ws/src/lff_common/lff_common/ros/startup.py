@@ -1,0 +1,112 @@
+"""Starting, spinning and ending a node program, with the project's exit codes.
+
+Every executable ends with an :class:`~lff_common.outcome.ExitCode`: a node that cannot start
+(an invalid parameter) logs ``cannot start: ...`` and exits :attr:`~ExitCode.NOT_DONE`; one
+stopped by Ctrl-C exits :attr:`~ExitCode.DONE` after cleaning up.
+"""
+from __future__ import annotations
+
+import threading
+from typing import Callable, TypeVar
+
+import rclpy
+from rclpy.exceptions import ParameterException
+from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
+from rclpy.logging import get_logger
+from rclpy.node import Node
+
+from lff_common.outcome import ExitCode
+from lff_common.ros.calls import PeerError
+
+_N = TypeVar("_N", bound=Node)
+
+
+def start_node(name: str, make_node: Callable[[], _N]) -> _N | None:
+    """``make_node()`` after ``rclpy.init``; None when it refuses its parameters (ValueError or
+    ParameterException: logged as "cannot start: ...", rclpy shut down)."""
+    try:
+        return make_node()
+    except (ValueError, ParameterException) as exc:
+        get_logger(name).error(f"cannot start: {exc}")
+        rclpy.try_shutdown()
+        return None
+
+
+def spin(executor: Executor) -> None:
+    """Spin until the executor or the context shuts down (Ctrl-C shuts the context)."""
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+
+
+def spin_in_thread(executor: Executor, name: str = "spin") -> threading.Thread:
+    """Spin ``executor`` in a daemon thread (started) and return the thread."""
+    thread = threading.Thread(target=spin, args=(executor,), name=name, daemon=True)
+    thread.start()
+    return thread
+
+
+def run_node(name: str, make_node: Callable[[], _N], args: list[str] | None = None, *,
+             executor: Executor | None = None,
+             on_exit: Callable[[_N], None] | None = None) -> ExitCode:
+    """Make the node and spin it until Ctrl-C or shutdown.
+
+    Parameters
+    ----------
+    name : the node's name (for the start-up error)
+    make_node : builds the node (after ``rclpy.init``)
+    args : command line (None: sys.argv)
+    executor : spins the node (default: a single-threaded one, which keeps a 500 Hz topic's
+        latency lowest)
+    on_exit : called with the node before it is destroyed (close files, stop threads)
+    """
+    rclpy.init(args=args)
+    node = start_node(name, make_node)
+    if node is None:
+        return ExitCode.NOT_DONE
+    executor = executor or SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        spin(executor)
+    finally:
+        if on_exit is not None:
+            on_exit(node)
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return ExitCode.DONE
+
+
+def run_once(name: str, make_node: Callable[[], _N], job: Callable[[_N], bool],
+             args: list[str] | None = None) -> ExitCode:
+    """Make the node, spin it in a thread, run ``job(node)`` and shut down.
+
+    Returns
+    -------
+    ExitCode
+        DONE when the job returned True, NOT_AS_INTENDED when it returned False, NOT_DONE when
+        it raised :class:`~lff_common.ros.calls.PeerError` (logged) or the node refused its
+        parameters, INTERRUPTED on Ctrl-C
+    """
+    rclpy.init(args=args)
+    node = start_node(name, make_node)
+    if node is None:
+        return ExitCode.NOT_DONE
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    spinner = spin_in_thread(executor)
+    status = ExitCode.NOT_DONE
+    try:
+        status = ExitCode.DONE if job(node) else ExitCode.NOT_AS_INTENDED
+    except PeerError as exc:
+        node.get_logger().error(str(exc))
+    except (KeyboardInterrupt, ExternalShutdownException):
+        status = ExitCode.INTERRUPTED
+    finally:
+        executor.shutdown()
+        spinner.join()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return status
+

@@ -1,0 +1,44 @@
+# Parameters of `ros2 run lff_learner trial_manager` (node trial_manager), at their
+# defaults. Generated from the node's parameter table by tools/param_files.py.
+#   ros2 run lff_learner trial_manager --ros-args --params-file $(ros2 pkg prefix lff_learner)/share/lff_learner/config/trial_manager.yaml
+# An empty list means "the default" that the description gives.
+/**:
+  ros__parameters:
+    # task of the sessions run from parameters (a registered task name)
+    task: flipup
+    # robot of the task, stored in trial bags; empty: the sim's report
+    robot: ""
+    # demonstration bags; empty: every bag under <bags_dir>/<task>/
+    demo_bags: []
+    # where the shipped demonstrations are; empty: $LFF_ROOT/bags
+    bags_dir: ""
+    # learner method (one of: dmm, mean, balanced)
+    method: dmm
+    # trial budget of a session
+    max_trials: 20
+    # auto (the sim's task monitor) or human (~/label_trial) (one of: auto, human)
+    label_mode: auto
+    # reward-weighted fit and updates ([GB12] Sect. 4.3)
+    reward_mode: false
+    # session seed: the learner's fit and the sim's trial resets
+    seed: 0
+    # directory of the trial bags; an existing session there is resumed; empty:
+    # ~/.ros/lff_sessions/<task>_<method>_seed<seed>
+    session_dir: ""
+    # run one session from these parameters at start-up, then exit (0 success, 1 no success within
+    # the budget, 2 the session could not run, 130 cancelled)
+    autostart: false
+    # the learner node's name
+    learner: /learner
+    # the sim bridge node's name
+    sim: /sim_bridge
+    # joint states recorded into the trial bags
+    state_topic: /joint_states
+    # commands recorded and watched
+    command_topic: /velocity_controller/commands
+    # the sim's automatic TrialOutcome
+    outcome_topic: /lff/trial_outcome
+    # wall time to wait for the sim's outcome after the stream [s]
+    outcome_timeout: 30.0
+    # wall time to wait for a learner or sim that went away [s]
+    node_timeout: 120.0

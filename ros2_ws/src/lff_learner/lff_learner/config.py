@@ -1,0 +1,122 @@
+"""The declared parameters of the learner and the trial manager (ROS-free).
+
+``config/learner.yaml`` and ``config/trial_manager.yaml`` are generated from these tables and
+a test keeps them equal. The in-process sessions take their defaults from the same tables, so
+a session in process is the node's session.
+"""
+from __future__ import annotations
+
+from typing import Any
+
+from lff_common import interfaces, params
+from lff_learner.dmm import EXPLORATION_NORMS
+from lff_learner.model import METHODS
+from lff_learner.policy import FIRST_STEPS, MULTIWAY, OPTIMIZERS
+from lff_learner.session import LABEL_MODES
+
+K_LIMIT = 20
+"""The most Gaussian components BIC may try: EM's cost grows with K, and a fit must finish in
+seconds between trials."""
+RESTARTS_LIMIT = 20
+"""The most K-means/EM restarts per K, for the same reason."""
+
+
+def _k_range(config: Any) -> None:
+    if config.k_min > config.k_max:
+        raise ValueError(f"parameters k_min and k_max must satisfy k_min <= k_max, got "
+                         f"{config.k_min} and {config.k_max}")
+
+
+LEARNER = params.ParameterTable(interfaces.LEARNER_NODE, [
+    params.strings("joints", "joint names, the order of state and command vectors; empty: the "
+                   "first demonstration bag's DemoInfo.joints"),
+    params.string("method", "dmm", "velocity policy", choices=METHODS),
+    params.string("state_topic", interfaces.JOINT_STATES,
+                  "sensor_msgs/JointState input (sensor-data QoS)", allow_empty=False),
+    params.string("command_topic", interfaces.VELOCITY_COMMANDS,
+                  "std_msgs/Float64MultiArray velocity output, `joints` order [rad/s]",
+                  allow_empty=False),
+    params.integer("k_min", 1, "smallest number of Gaussian components tried by BIC",
+                   minimum=1, maximum=K_LIMIT),
+    params.integer("k_max", 8, "largest number of Gaussian components tried by BIC",
+                   minimum=1, maximum=K_LIMIT),
+    params.integer("restarts", 5, "K-means/EM restarts per K", minimum=1,
+                   maximum=RESTARTS_LIMIT),
+    params.double("reg_covar", 0.0, "covariance floor of every component, a fraction of each "
+                  "standardised dimension's variance; 0: the method's default (dmm 0.2, mean "
+                  "and balanced 1e-6, lff_learner.model.DEFAULT_REG_COVAR)", minimum=0.0,
+                  maximum=0.999),
+    params.integer("seed", 0, "seed of fits, updates and the DMM's random first steps",
+                   minimum=0),
+    params.double("lambda_max", 3.0, "maximum donut width lambda*", unit="conditional "
+                  "standard deviations", above=0.0),
+    params.string("exploration_norm", "max_eig", "norm of the conditional variance behind the "
+                  "exploration eps", choices=EXPLORATION_NORMS),
+    params.string("optimizer", "bfgs", "DMM maximiser: bfgs (with Start Check and Multi-way "
+                  "search, [MRM13]) or gradient (plain gradient ascent, [GB12])",
+                  choices=OPTIMIZERS),
+    params.string("first_step", "random", "first velocity of a trajectory: random (a draw "
+                  "from the conditional GMM, [GB12] Algorithm 1) or mean (the GMR mean, "
+                  "[GB11])", choices=FIRST_STEPS),
+    params.string("multiway", "first", "when Multi-way search runs", choices=MULTIWAY),
+    params.double("alpha", 0.5, "Balanced Mean mixing ratio (weight of the first class, "
+                  "classes sorted)", minimum=0.0, maximum=1.0),
+    params.double("rest_speed", 0.05, "samples slower than this at a demonstration's start "
+                  "and end are rest, trimmed before fitting", unit="rad/s", minimum=0.0),
+    params.double("smoothing", 0.0, "moving-average window applied to positions before "
+                  "differencing", unit="s", minimum=0.0),
+    params.strings("demo_bags", "demonstration bags fitted at start-up (unless a checkpoint "
+                   "is resumed)"),
+    params.flag("reward_weighted", False, "fit at start-up weighting each point by its "
+                "demonstration's reward ([GB12] Sect. 4.3)"),
+    params.string("model_dir", "~/.ros/lff_learner/models", "checkpoint directory: every fit "
+                  "and update is saved here; the newest is resumed at start-up; empty: no "
+                  "checkpoints"),
+    params.flag("stream", True, "publish one command per joint state while a trial is active"),
+    params.double("min_speed", 0.05, "a trial's stream ends once the commanded speed stays "
+                  "below this (after having been faster than twice this)", unit="rad/s",
+                  above=0.0),
+    params.double("settle_time", 0.2, "... for this long; the stream also ends 1.5 x the "
+                  "longest demonstration after its first command ([GB11])", unit="s",
+                  minimum=0.0),
+    params.flag("auto_stop", True, "end a trial's stream by the min_speed / settle_time / "
+                "1.5 x rule; false: stream until ~/stop_trial (an outside controller decides)"),
+], rules=[_k_range])
+"""The learner node (``ros2 run lff_learner learner``)."""
+
+TRIAL_MANAGER = params.ParameterTable(interfaces.TRIAL_MANAGER_NODE, [
+    params.string("task", "flipup", "task of the sessions run from parameters (a registered "
+                  "task name)", allow_empty=False),
+    params.string("robot", "", "robot of the task, stored in trial bags; empty: the sim's "
+                  "report"),
+    params.strings("demo_bags", "demonstration bags; empty: every bag under "
+                   "<bags_dir>/<task>/"),
+    params.string("bags_dir", "", "where the shipped demonstrations are; empty: $LFF_ROOT/bags"),
+    params.string("method", "dmm", "learner method", choices=METHODS),
+    params.integer("max_trials", 20, "trial budget of a session", minimum=1),
+    params.string("label_mode", "auto", "auto (the sim's task monitor) or human "
+                  "(~/label_trial)", choices=LABEL_MODES),
+    params.flag("reward_mode", False, "reward-weighted fit and updates ([GB12] Sect. 4.3)"),
+    params.integer("seed", 0, "session seed: the learner's fit and the sim's trial resets",
+                   minimum=0),
+    params.string("session_dir", "", "directory of the trial bags; an existing session there "
+                  "is resumed; empty: ~/.ros/lff_sessions/<task>_<method>_seed<seed>"),
+    params.flag("autostart", False, "run one session from these parameters at start-up, then "
+                "exit (0 success, 1 no success within the budget, 2 the session could not run, "
+                "130 cancelled)"),
+    params.string("learner", "/" + interfaces.LEARNER_NODE, "the learner node's name",
+                  allow_empty=False),
+    params.string("sim", "/" + interfaces.SIM_NODE, "the sim bridge node's name",
+                  allow_empty=False),
+    params.string("state_topic", interfaces.JOINT_STATES, "joint states recorded into the "
+                  "trial bags", allow_empty=False),
+    params.string("command_topic", interfaces.VELOCITY_COMMANDS, "commands recorded and "
+                  "watched", allow_empty=False),
+    params.string("outcome_topic", interfaces.TRIAL_OUTCOME, "the sim's automatic "
+                  "TrialOutcome", allow_empty=False),
+    params.double("outcome_timeout", 30.0, "wall time to wait for the sim's outcome after the "
+                  "stream", unit="s", above=0.0),
+    params.double("node_timeout", 120.0, "wall time to wait for a learner or sim that went "
+                  "away", unit="s", above=0.0),
+])
+"""The trial manager node (``ros2 run lff_learner trial_manager``)."""
