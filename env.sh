@@ -23,7 +23,7 @@ fi
 # shellcheck disable=SC1091
 . "$_lff_root/.venv/bin/activate"
 if [ ! -f "$_lff_system_ros" ]; then
-  # The ROS wheels put their ament index into the venv prefix (shared/design/platform.md).
+  # The ROS wheels put their ament index into the venv prefix (see tools/bootstrap.py).
   case ":${AMENT_PREFIX_PATH:-}:" in *":$VIRTUAL_ENV:"*) ;;
     *) export AMENT_PREFIX_PATH="$VIRTUAL_ENV${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}" ;; esac
   case ":${CMAKE_PREFIX_PATH:-}:" in *":$VIRTUAL_ENV:"*) ;;

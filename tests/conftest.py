@@ -170,12 +170,12 @@ class Launcher:
     def run(self, package: str, executable: str, *, name: str | None = None,
             params: Mapping[str, Any] | None = None, remaps: Mapping[str, str] | None = None,
             wait_node: str | None = None, timeout: float = 30.0,
-            extra: tuple[str, ...] = ()) -> ManagedProcess:
+            extra: tuple[str, ...] = (), params_file: Path | None = None) -> ManagedProcess:
         """Start ``ros2 run package executable`` and wait until ``wait_node`` is discovered."""
         label = name or executable
         before = self._ros.node_ids(wait_node) if wait_node else set()
         proc = self.group.start(label, ros2_run(package, executable, params, remaps,
-                                                extra=extra))
+                                                extra=extra, params_file=params_file))
         if wait_node:
             try:
                 self._ros.wait_until(

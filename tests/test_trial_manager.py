@@ -3,6 +3,7 @@ the baseline that keeps failing, resuming after a node is killed, and bad labels
 import math
 import threading
 
+import numpy as np
 import pytest
 
 from lff_msgs.action import RunSession
@@ -11,6 +12,8 @@ from lff_msgs.srv import LabelTrial
 from lff_common import interfaces
 from lff_common.ros.qos import profile
 from lff_common.ros.goals import GoalSender
+from lff_common.outcome import ExitCode
+from lff_learner.inprocess import run_session
 from lff_learner.session import SessionDirectory, read_trial
 
 
@@ -61,6 +64,7 @@ def test_mean_baseline_keeps_failing(ros, launch, tmp_path, flipup_demo_bags):
                                max_trials=4)).accepted
     result = session.result()
     assert not result.success and result.trials == 4, result.message
+    assert result.status == RunSession.Result.STATUS_NO_SUCCESS
     assert [fb.trial_id for fb in session.feedback] == [1, 2, 3, 4]
     assert not any(fb.success for fb in session.feedback)
     records = SessionDirectory(tmp_path / "s").completed()
@@ -160,17 +164,78 @@ def test_restarted_manager_continues_the_session(ros, launch, tmp_path, flipup_d
     assert not refused.success and "holds another session" in refused.message
 
 
-# bench/bench_sessions.py runs the same sessions in process: seed 1 succeeds at trial 4, seed 5
-# at trial 3; over DDS the trials must be the same
+# The same session in process (lff_learner.inprocess, what bench/bench_sessions.py and the
+# experiments run) and over DDS: the same trials. Seed 1 succeeds at trial 4, seed 5 at trial 3.
 @pytest.mark.parametrize("seed, first_success", [(1, 4), (5, 3)])
-def test_auto_labelled_dmm_session_reaches_success(ros, launch, tmp_path, flipup_demo_bags, seed,
-                                                   first_success):
+def test_auto_labelled_dmm_session_is_the_in_process_session(ros, launch, tmp_path,
+                                                             flipup_demo_bags, seed,
+                                                             first_success):
     start_nodes(launch, tmp_path / "s", method="dmm", seed=seed)
     session = Session(ros)
     assert session.send(**dict(goal(flipup_demo_bags, tmp_path / "s", max_trials=20),
                                seed=seed)).accepted
     result = session.result(timeout=600)
-    assert result.success, result.message
+    assert result.status == RunSession.Result.STATUS_SUCCEEDED, result.message
     assert result.first_success == first_success
     assert (tmp_path / "s" / "session.png").is_file()
     assert read_trial(result.bag_paths[-1]).success
+    alone = run_session("flipup", "dmm", flipup_demo_bags, seed=seed, max_trials=20)
+    assert [(r.success, r.failure_mode) for r in alone.records] == \
+        [(fb.success, fb.failure_mode) for fb in session.feedback]
+    np.testing.assert_allclose([fb.reward for fb in session.feedback],
+                               [r.reward for r in alone.records], rtol=1e-9)
+    # Over DDS the learner also answers the few states that arrive between the verdict and
+    # the manager's ~/stop_trial (the trial itself ends at the verdict, as in process), so the
+    # mean exploration over the stream differs a little.
+    np.testing.assert_allclose([fb.exploration for fb in session.feedback], alone.exploration,
+                               rtol=1e-2)
+
+
+def test_unset_goal_fields_take_the_parameters_and_set_ones_win_even_at_zero(
+        ros, launch, tmp_path, flipup_demo_bags):
+    launch.run("lff_sim_bridge", "sim", name="sim", wait_node="sim_bridge",
+               params={"robot": "wam", "task": "flipup"})
+    launch.run("lff_learner", "learner", name="learner", wait_node="learner",
+               params={"method": "mean", "model_dir": str(tmp_path / "m")})
+    launch.run("lff_learner", "trial_manager", name="trial_manager", wait_node="trial_manager",
+               params={"seed": 7, "reward_mode": True, "method": "mean", "max_trials": 1})
+    session = Session(ros)
+    # seed 0 and reward off, asked for explicitly, win over the parameters' 7 and on
+    assert session.send(task="flipup", demo_bags=flipup_demo_bags,
+                        session_dir=str(tmp_path / "zero"), seed=0,
+                        reward_mode=RunSession.Goal.REWARD_OFF).accepted
+    result = session.result()
+    assert result.status == RunSession.Result.STATUS_NO_SUCCESS and result.trials == 1
+    settings = SessionDirectory(tmp_path / "zero").settings()
+    assert (settings.seed, settings.reward_mode, settings.method) == (0, False, "mean")
+    # left unset, they are the parameters'
+    unset = Session(ros)
+    assert unset.send(task="flipup", demo_bags=flipup_demo_bags,
+                      session_dir=str(tmp_path / "params")).accepted
+    unset.result()
+    settings = SessionDirectory(tmp_path / "params").settings()
+    assert (settings.seed, settings.reward_mode) == (7, True)
+    # a field out of its range is refused with its name, as a failed session
+    bad = Session(ros)
+    assert bad.send(task="flipup", demo_bags=flipup_demo_bags, seed=-5,
+                    session_dir=str(tmp_path / "bad")).accepted
+    refused = bad.result()
+    assert refused.status == RunSession.Result.STATUS_FAILED
+    assert "seed must be >= 0 or -1" in refused.message
+
+
+@pytest.mark.parametrize("params, status", [
+    ({"method": "mean", "max_trials": 1}, ExitCode.NOT_AS_INTENDED),
+    ({"demo_bags": ["/no/such/bag"]}, ExitCode.NOT_DONE),
+])
+def test_autostart_exit_status_says_how_the_session_ended(ros, launch, tmp_path,
+                                                          flipup_demo_bags, params, status):
+    launch.run("lff_sim_bridge", "sim", name="sim", wait_node="sim_bridge",
+               params={"robot": "wam", "task": "flipup"})
+    launch.run("lff_learner", "learner", name="learner", wait_node="learner",
+               params={"method": "mean", "model_dir": str(tmp_path / "m")})
+    manager = launch.run("lff_learner", "trial_manager", name="trial_manager",
+                         params={"autostart": True, "demo_bags": flipup_demo_bags,
+                                 "session_dir": str(tmp_path / "s"), **params})
+    ros.wait_until(lambda: not manager.running(), 120.0, "the session to end")
+    assert manager.poll() == status, manager.log_text()

@@ -8,11 +8,11 @@ Usage (from the repository root, after ``source env.sh``)::
     python tools/human_throws.py --end -1.3   # another throw range
 
 The 12 actors x 3 repetitions of ``lff_teach.synthetic_skeleton`` (seed 0, with the tracker's
-errors; 2 throws are too sparse to use, as in 002 Sect. VI) are refined into the task's throw
+errors; 2 throws are too sparse to use, as in [MRM13] Sect. VI) are refined into the task's throw
 range, ``ThrowRefinement(target=(task.start_position, task.end_position))``, and replayed on the
 simulated NAO (``lff_teach.replay``). Printed: how many go short, in and long, and the spread of
 the throws' speed where the hand lets go of the ball (``NaoBasket.release_angle``; the speed of
-the refined 30 fps trajectory there) and of their peak speeds, per outcome. 002 found 11 of its
+the refined 30 fps trajectory there) and of their peak speeds, per outcome. [MRM13] found 11 of its
 34 throws in the basket.
 """
 from __future__ import annotations

@@ -18,16 +18,19 @@ from typing import IO, Any, Iterable, Mapping, Sequence
 
 def ros_args(params: Mapping[str, Any] | None = None,
              remaps: Mapping[str, str] | None = None,
-             log_level: str | None = None) -> list[str]:
-    """``--ros-args`` for parameters (YAML-encoded values), remappings and a log level.
+             log_level: str | None = None, params_file: str | Path | None = None) -> list[str]:
+    """``--ros-args`` for a parameter file, parameters (YAML-encoded values), remappings and a
+    log level.
 
     Parameters
     ----------
-    params : mapping of parameter name to value (str, int, float, bool or a list of one of those)
+    params : mapping of parameter name to value (str, int, float, bool or a list of one of those);
+        they override the file's
     remaps : mapping of ``from`` to ``to`` names
     log_level : rcutils severity, e.g. ``"debug"``
+    params_file : a YAML parameter file (``--params-file``)
     """
-    args: list[str] = []
+    args: list[str] = ["--params-file", str(params_file)] if params_file else []
     for name, value in (params or {}).items():
         # JSON is a subset of YAML, which is what rcl parses after ":=".
         args += ["-p", f"{name}:={json.dumps(value)}"]
@@ -40,9 +43,10 @@ def ros_args(params: Mapping[str, Any] | None = None,
 
 def ros2_run(package: str, executable: str, params: Mapping[str, Any] | None = None,
              remaps: Mapping[str, str] | None = None, log_level: str | None = None,
-             extra: Sequence[str] = ()) -> list[str]:
+             extra: Sequence[str] = (), params_file: str | Path | None = None) -> list[str]:
     """The command line ``ros2 run PACKAGE EXECUTABLE [extra] --ros-args ...``."""
-    return ["ros2", "run", package, executable, *extra, *ros_args(params, remaps, log_level)]
+    return ["ros2", "run", package, executable, *extra,
+            *ros_args(params, remaps, log_level, params_file)]
 
 
 class ManagedProcess:

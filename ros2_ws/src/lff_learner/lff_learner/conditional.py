@@ -1,4 +1,4 @@
-"""Conditioning a Gaussian mixture on some of its dimensions: GMR / GMM-ADS (math.md 2).
+"""Conditioning a Gaussian mixture on some of its dimensions: GMR / GMM-ADS (math.md §2).
 
 For the input dims x and output dims y of a mixture {rho_k, mu_k, S_k}:
 
@@ -36,11 +36,11 @@ class ConditionalMixture:
     covariances: np.ndarray
 
     def mean(self) -> np.ndarray:
-        """E~[y | x] = sum_k rho~_k mu~_k: (b,) or (M, b) (000 Eq. 4)."""
+        """E~[y | x] = sum_k rho~_k mu~_k: (b,) or (M, b) ([GB12] Eq. 4)."""
         return mixture_moments(self.weights, self.means, self.covariances)[0]
 
     def covariance(self) -> np.ndarray:
-        """V~[y | x]: (b, b) or (M, b, b) (001 Eq. 7, with the conditional terms)."""
+        """V~[y | x]: (b, b) or (M, b, b) ([GB11] Eq. 7, with the conditional terms)."""
         return mixture_moments(self.weights, self.means, self.covariances)[1]
 
 

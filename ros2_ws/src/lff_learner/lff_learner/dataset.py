@@ -1,11 +1,11 @@
-"""Demonstrations to the state-velocity dataset a GMM is fitted on (000 Sect. 2.1, 001 Sect. IV).
+"""Demonstrations to the state-velocity dataset a GMM is fitted on ([GB12] Sect. 2.1, [GB11] Sect. IV).
 
 Each demonstration is a list of joint positions with time stamps. Velocities are the single-step
-difference of 001, divided by the actual stamp difference (uneven stamps are fine):
+difference of [GB11], divided by the actual stamp difference (uneven stamps are fine):
 
     xidot_t = (xi_{t+1} - xi_t) / (s_{t+1} - s_t),   paired with the state xi_t
 
-Rest segments (math.md 5 pitfall): a velocity field over position has a fixed point wherever all
+Rest segments (math.md §5 pitfall): a velocity field over position has a fixed point wherever all
 demonstrations start at rest, so a rollout from the start position would never move. Leading and
 trailing samples slower than ``rest_speed`` are therefore dropped: the model starts at the motion
 onset, where the demonstrated velocity is already non-zero.
@@ -21,7 +21,7 @@ import numpy as np
 from lff_common import validation
 
 REST_SPEED = 0.05    # [rad/s] slower than this counts as rest; about the noise of a 500 Hz encoder
-SMOOTHING = 0.0      # [s] no smoothing: 001 uses the raw single-step difference
+SMOOTHING = 0.0      # [s] no smoothing: [GB11] uses the raw single-step difference
 
 
 @dataclass(frozen=True)

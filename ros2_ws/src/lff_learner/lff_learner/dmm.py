@@ -1,4 +1,4 @@
-"""The Donut Mixture Model of one query and its exploration (000 Sect. 3.3, math.md 4).
+"""The Donut Mixture Model of one query and its exploration ([GB12] Sect. 3.3, math.md §4).
 
     P_DMM(v | xi) = sum_k rho~_k D(v | mu~_k, S~_k, eps),   eps = 1 - 1 / (1 + ||V~[v | xi]||)
 
@@ -26,7 +26,7 @@ def exploration(variance: np.ndarray, norm: str = "max_eig") -> float:
     Parameters
     ----------
     variance : (D, D) symmetric positive semi-definite
-    norm : ``"max_eig"`` (largest eigenvalue, the default of math.md 4), ``"frobenius"`` or
+    norm : ``"max_eig"`` (largest eigenvalue, the default of math.md §4), ``"frobenius"`` or
         ``"trace"``
     """
     if norm == "max_eig":

@@ -1,15 +1,15 @@
-"""The Donut distribution: a centre-off difference of two Gaussians (000 Sect. 3.1-3.2, math.md 3).
+"""The Donut distribution: a centre-off difference of two Gaussians ([GB12] Sect. 3.1-3.2, math.md §3).
 
     D(x | mu, S, eps) = g N(x | mu, S / r_a^2) - (g - 1) N(x | mu, S / r_b^2),   g = gamma > 1
 
-The radii follow the exploration eps in [0, 1] along the line of 000 Eq. 15 between
+The radii follow the exploration eps in [0, 1] along the line of [GB12] Eq. 15 between
 
     r_b(0) = [g c^(D/(D+2)) - (g-1)]^(-1/D),        r_a(0) = r_b(0) c^(1/(D+2))
     r_b(1) = sqrt(4 ln c / (lambda*^2 D (c^(2/D) - 1))),   r_a(1) = r_b(1) c^(1/D),  c = (g-1)/g
 
 so that eps = 0 gives height eta = 1 and width lambda = 0 (the base Gaussian's peak) and eps = 1
-gives eta = 0 and lambda = lambda* (math.md 3 fixes the garbled Eqs. 12 and 14). The project uses
-000's covariance convention S / r^2 for every dimension D.
+gives eta = 0 and lambda = lambda* (math.md §3 fixes the garbled Eqs. 12 and 14). The project uses
+[GB12]'s covariance convention S / r^2 for every dimension D.
 
 With q = (x - mu)^T S^-1 (x - mu), the density is (2 pi)^(-D/2) |S|^(-1/2) exp(h(q)) with the log
 profile h(q) = log(g r_a^D exp(-r_a^2 q / 2) - (g-1) r_b^D exp(-r_b^2 q / 2)), computed here in
@@ -55,7 +55,7 @@ class DonutFamily:
         self._log_c = math.log(c)
 
     def radii(self, eps: float) -> tuple[float, float]:
-        """(r_a, r_b) at exploration ``eps`` in [0, 1] (000 Eq. 15); not validated (hot path)."""
+        """(r_a, r_b) at exploration ``eps`` in [0, 1] ([GB12] Eq. 15); not validated (hot path)."""
         (a0, b0), (a1, b1) = self.radii_at_0, self.radii_at_1
         keep = 1.0 - eps
         return keep * (a0 - a1) + a1, keep * (b0 - b1) + b1
@@ -83,7 +83,7 @@ def _family(n_dims: int, eps: float, gamma: float, lambda_max: float) -> DonutFa
 
 def donut_radii(n_dims: int, eps: float, gamma: float = GAMMA,
                 lambda_max: float = LAMBDA_MAX) -> tuple[float, float]:
-    """(r_a, r_b), the precision scales of the donut's two Gaussians (math.md 3).
+    """(r_a, r_b), the precision scales of the donut's two Gaussians (math.md §3).
 
     Parameters
     ----------
@@ -94,12 +94,12 @@ def donut_radii(n_dims: int, eps: float, gamma: float = GAMMA,
 
 def donut_height(n_dims: int, r_a: float, r_b: float, gamma: float = GAMMA) -> float:
     """eta = g r_a^D - (g-1) r_b^D: the donut's density at its centre over the base Gaussian's
-    (000 Eq. 7)."""
+    ([GB12] Eq. 7)."""
     return gamma * r_a ** n_dims - (gamma - 1.0) * r_b ** n_dims
 
 
 def donut_width(n_dims: int, r_a: float, r_b: float, gamma: float = GAMMA) -> float:
-    """lambda, the Mahalanobis radius of the donut's maxima (000 Eq. 10):
+    """lambda, the Mahalanobis radius of the donut's maxima ([GB12] Eq. 10):
     lambda^2 = 2 ln[g/(g-1) (r_a/r_b)^(D+2)] / (r_a^2 - r_b^2); 0 where that is negative."""
     ratio = gamma / (gamma - 1.0) * (r_a / r_b) ** (n_dims + 2)
     arg = 2.0 * math.log(ratio) / (r_a ** 2 - r_b ** 2)
@@ -143,7 +143,7 @@ def donut_pdf(x: object, mean: object, cov: object, eps: float, gamma: float = G
 
 def donut_grad(x: object, mean: object, cov: object, eps: float, gamma: float = GAMMA,
                lambda_max: float = LAMBDA_MAX) -> np.ndarray:
-    """Gradient of D(x | mean, cov, eps) with respect to x: shape (..., D) (000 Eq. 8)."""
+    """Gradient of D(x | mean, cov, eps) with respect to x: shape (..., D) ([GB12] Eq. 8)."""
     diff, precision_diff, half_log_det, d = _whiten(x, mean, cov)
     family = _family(d, eps, gamma, lambda_max)
     value, slope = family.log_profile((diff * precision_diff).sum(-1), *family.radii(float(eps)))

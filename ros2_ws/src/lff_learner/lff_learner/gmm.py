@@ -1,4 +1,4 @@
-"""Gaussian mixture with weighted EM and BIC model selection (000 Sect. 2.1, math.md 1).
+"""Gaussian mixture with weighted EM and BIC model selection ([GB12] Sect. 2.1, math.md §1).
 
 Follows scikit-learn's estimator conventions: hyper-parameters in ``__init__``, fitted state in
 attributes with a trailing underscore, ``random_state`` accepting an int or a numpy Generator.
@@ -23,7 +23,7 @@ _MIN_MASS = 10.0 * np.finfo(float).eps
 
 
 def n_parameters(n_components: int, n_features: int) -> int:
-    """Free parameters of a full-covariance mixture: (K-1) + K (d + d(d+1)/2) (math.md 1)."""
+    """Free parameters of a full-covariance mixture: (K-1) + K (d + d(d+1)/2) (math.md §1)."""
     d = n_features
     return (n_components - 1) + n_components * (d + d * (d + 1) // 2)
 
@@ -208,11 +208,11 @@ class GaussianMixture:
         return np.exp(log_joint - _logsumexp(log_joint)[:, None])
 
     def n_parameters(self) -> int:
-        """Free parameters of this mixture (math.md 1)."""
+        """Free parameters of this mixture (math.md §1)."""
         return n_parameters(self.n_components, self.n_features_in_)
 
     def bic(self, X: object, sample_weight: object = None) -> float:
-        """BIC = -2 sum_n w_n log p(x_n) + p ln(sum_n w_n) (math.md 1); lower is better.
+        """BIC = -2 sum_n w_n log p(x_n) + p ln(sum_n w_n) (math.md §1); lower is better.
 
         Weights count points: N_eff = sum of weights, so pass weights on the scale of point counts.
         """
@@ -257,7 +257,7 @@ class GaussianMixture:
         Returns
         -------
         ConditionalMixture with weights (K,) or (M, K), means (K, b) or (M, K, b), covariances
-        (K, b, b) (math.md 2); its ``mean()`` is the GMR expectation.
+        (K, b, b) (math.md §2); its ``mean()`` is the GMR expectation.
         """
         return self.conditioner(in_dims)(x)
 
@@ -267,7 +267,7 @@ def select_by_bic(X: object, sample_weight: object = None, k_range: Iterable[int
                   tol: float = 1e-3, max_iter: int = 100
                   ) -> tuple[GaussianMixture, dict[int, float]]:
     """Fit one mixture per K (each the best of ``n_init`` K-means restarts) and keep the one of
-    minimum BIC (math.md 1).
+    minimum BIC (math.md §1).
 
     K whose free parameters outnumber the points of positive weight are skipped.
 

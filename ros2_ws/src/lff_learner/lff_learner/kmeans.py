@@ -1,8 +1,8 @@
-"""Weighted K-means, the seeding step of the weighted EM (000 Sect. 2.1).
+"""Weighted K-means, the seeding step of the weighted EM ([GB12] Sect. 2.1).
 
 Points are assigned to the nearest centre and each centre moves to the weighted mean of its
 points, until no assignment changes. A centre left without points is re-initialised at a random
-data point drawn by weight (000). The first centres are drawn by weighted k-means++ (a random
+data point drawn by weight ([GB12]). The first centres are drawn by weighted k-means++ (a random
 initialisation that spreads the centres out, so fewer restarts are wasted).
 """
 from __future__ import annotations

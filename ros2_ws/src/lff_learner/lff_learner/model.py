@@ -2,11 +2,11 @@
 
 :func:`fit_model` turns a :class:`~lff_learner.dataset.Dataset` into a :class:`LearnedModel`;
 ``model.policy()`` serves velocities, ``model.update(...)`` merges a trial (sample-and-merge,
-000 Sect. 3.3.1), ``model.save(path)`` / ``LearnedModel.load(path)`` keep it in one ``.npz`` file
+[GB12] Sect. 3.3.1), ``model.save(path)`` / ``LearnedModel.load(path)`` keep it in one ``.npz`` file
 (numpy arrays plus a JSON metadata entry, written atomically).
 
-Methods: ``"dmm"`` (Donut Mixture Model, 000), ``"mean"`` (GMR expectation, learning from success)
-and ``"balanced"`` (Balanced Mean over two classes, 001). For ``"balanced"`` the two classes are
+Methods: ``"dmm"`` (Donut Mixture Model, [GB12]), ``"mean"`` (GMR expectation, learning from success)
+and ``"balanced"`` (Balanced Mean over two classes, [GB11]). For ``"balanced"`` the two classes are
 the two distinct ``failure_mode`` labels of the demonstrations, in sorted order (``alpha`` weights
 the first); each class gets its own mixture, all share one scaler.
 """
@@ -37,7 +37,7 @@ METHODS = ("dmm", "mean", "balanced")
 #: variance). The DMM explores around each component by its own spread: with two smooth
 #: demonstrations BIC otherwise picks components that hug one attempt each (0.005-0.05 of the
 #: gap between the attempts), and their donuts have no room to reach the gap; a floor of 0.2
-#: (no component narrower than 0.45 standard deviations) gives the exploration of 000/001
+#: (no component narrower than 0.45 standard deviations) gives the exploration of [GB12]/001
 #: (bench/bench_sessions.py). The mean-based methods follow the components' regression lines,
 #: which a floor only flattens, so they keep the numerical ridge.
 DEFAULT_REG_COVAR = {"dmm": 0.2, "mean": 1e-6, "balanced": 1e-6}
@@ -62,7 +62,7 @@ class LearnedModel:
     dt : sample period of the demonstrations [s]
     max_duration : duration of the longest demonstrated motion [s]
     smoothing, rest_speed : the dataset settings, applied to trials too
-    reward_weighted : points were weighted by their trajectory's reward (000 Sect. 4.3); updates
+    reward_weighted : points were weighted by their trajectory's reward ([GB12] Sect. 4.3); updates
         then need a reward
     n_updates : sample-and-merge updates since the fit
     bic_tables : per mixture, {K: BIC} of the model selection (physical units, like ``bic``)
@@ -135,13 +135,13 @@ class LearnedModel:
 
     @property
     def bic(self) -> float:
-        """BIC of the mixtures on their last fitted data (math.md 1), physical units."""
+        """BIC of the mixtures on their last fitted data (math.md §1), physical units."""
         return -2.0 * self.log_likelihood + sum(m.n_parameters() * math.log(m.total_weight_)
                                                 for m in self.mixtures)
 
     @property
     def max_rollout_duration(self) -> float:
-        """1.5 x the longest demonstration [s] (001)."""
+        """1.5 x the longest demonstration [s] ([GB11])."""
         return DURATION_FACTOR * self.max_duration
 
     # -- serving -----------------------------------------------------------------------------
@@ -174,7 +174,7 @@ class LearnedModel:
             "") sends the trial to the nearer class: the one whose GMR mean velocity, along the
             trial's states, is closer to the trial's velocities (mean squared difference,
             standardised units)
-        reward : the trial's reward in [0, 1] (000 Sect. 4.3); NaN: unweighted. Required for a
+        reward : the trial's reward in [0, 1] ([GB12] Sect. 4.3); NaN: unweighted. Required for a
             reward-weighted model
         weight : multiplier of the trial's point weights (human grades), >= 0
         random_state : None, int or Generator for the draws from the model
@@ -307,7 +307,7 @@ def fit_model(dataset: Dataset, joints: Sequence[str], method: str = "dmm", *,
     k_range : candidate component counts; n_init : K-means restarts per K
     random_state : None, int or Generator; one stream serves every fit. An int is also the
         model's ``seed``
-    reward_weighted : weight each point by its demonstration's reward (000 Sect. 4.3); every
+    reward_weighted : weight each point by its demonstration's reward ([GB12] Sect. 4.3); every
         demonstration then needs a reward
     reg_covar : ridge added to every component's covariance, relative to each dimension's
         variance (the data are standardised, so a fraction of 1): the narrowest spread a

@@ -1,4 +1,4 @@
-"""Batched local maximisers for smooth objectives: BFGS (002 Sect. V-B) and gradient ascent (000).
+"""Batched local maximisers for smooth objectives: BFGS ([MRM13] Sect. V-B) and gradient ascent ([GB12]).
 
 Both run S starting points in lock-step on arrays of shape (S, D), so Multi-way search costs one
 vectorised evaluation per iteration rather than S Python loops; ``scipy.optimize.minimize`` spends
@@ -117,7 +117,7 @@ def bfgs_maximize(fun: Objective, x: np.ndarray, value: np.ndarray, gradient: np
 
 def gradient_ascent(fun: Objective, x: np.ndarray, value: np.ndarray, gradient: np.ndarray,
                     metric: np.ndarray, *, step: float, ftol: float, max_iter: int) -> Maxima:
-    """Fixed-step gradient ascent x <- x + step * metric @ grad, from S starts at once (000).
+    """Fixed-step gradient ascent x <- x + step * metric @ grad, from S starts at once ([GB12]).
 
     Parameters
     ----------

@@ -1,5 +1,5 @@
 """Pictures of a learning session: demonstrations and trials in state-velocity space, the way the
-seeds show them (000 Fig. 1 and 5): joint angle on the x axis, joint velocity on the y axis, the
+seeds show them ([GB12] Fig. 1 and 5): joint angle on the x axis, joint velocity on the y axis, the
 failed demonstrations dashed, every trial a line, the success highlighted. ROS-free.
 """
 from __future__ import annotations
@@ -19,7 +19,7 @@ from .session import TrialRecord  # noqa: E402
 
 
 def state_velocity(positions: np.ndarray, stamps: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(T-1, D) states and single-step velocities [rad/s] of a trajectory (001 Sect. IV)."""
+    """(T-1, D) states and single-step velocities [rad/s] of a trajectory ([GB11] Sect. IV)."""
     return positions[:-1], np.diff(positions, axis=0) / np.diff(stamps)[:, None]
 
 

@@ -6,12 +6,12 @@
 ``previous`` is the policy's previous answer (None: first step of a trajectory); ``info`` holds
 the GMR mean velocity, the exploration eps and the optimiser's iteration count.
 
-- :class:`MeanPolicy`: the GMR expectation E~[v | xi] (000 Eq. 4), learning from success.
-- :class:`DonutPolicy`: a maximum of the Donut Mixture Model (000 Eq. 16) with exploration from the
-  conditional variance, found by BFGS with Start Check and Multi-way search (002) or by gradient
-  ascent (000), warm-started from the previous answer.
+- :class:`MeanPolicy`: the GMR expectation E~[v | xi] ([GB12] Eq. 4), learning from success.
+- :class:`DonutPolicy`: a maximum of the Donut Mixture Model ([GB12] Eq. 16) with exploration from the
+  conditional variance, found by BFGS with Start Check and Multi-way search ([MRM13]) or by gradient
+  ascent ([GB12]), warm-started from the previous answer.
 - :class:`BalancedMeanPolicy`: alpha E~[v | xi, theta+] + (1 - alpha) E~[v | xi, theta-]
-  (001 Eq. 9).
+  ([GB11] Eq. 9).
 
 The GMMs live in standardised units (:mod:`lff_learner.scaling`): eps and the DMM maximisation are
 computed there and only the answer is mapped back. A :class:`VelocityField` holds everything that
@@ -19,7 +19,7 @@ does not depend on the state, so a query costs a few small array operations.
 
 When Multi-way search runs (``multiway``): ``"first"`` (the default) starts the first step of a
 trajectory from the warm start and every component's conditional mean and keeps the best maximum;
-later steps ascend locally from the previous answer. 001 warns that jumping between global maxima
+later steps ascend locally from the previous answer. [GB11] warns that jumping between global maxima
 from one step to the next makes jerky, unsafe velocities; the local, warm-started ascent keeps the
 trajectory on one smooth branch. ``"always"`` searches globally at every step, ``"never"`` only
 ascends from the first guess.
@@ -67,11 +67,11 @@ class PolicyOptions:
     lambda_max : lambda*, the donut width at eps = 1 [conditional standard deviations]
     exploration_norm : norm of the conditional variance behind eps: "max_eig" | "frobenius" |
         "trace"
-    optimizer : "bfgs" (002) or "gradient" (plain gradient ascent, 000)
-    first_step : first guess of a trajectory: "mean" (E~, 001) or "random" (a draw from the
-        conditional GMM, 000)
+    optimizer : "bfgs" ([MRM13]) or "gradient" (plain gradient ascent, [GB12])
+    first_step : first guess of a trajectory: "mean" (E~, [GB11]) or "random" (a draw from the
+        conditional GMM, [GB12])
     multiway : when Multi-way search runs: "first" | "always" | "never" (see the module notes)
-    start_check : add moved starts next to fresh starts the optimiser would not leave (002)
+    start_check : add moved starts next to fresh starts the optimiser would not leave ([MRM13])
     alpha : Balanced Mean mixing ratio in [0, 1] (weight of the first class)
     gamma : donut gamma > 1
     exploration : None (eps from the conditional variance) or a fixed eps in [0, 1]
@@ -80,7 +80,7 @@ class PolicyOptions:
         the next control step continues the ascent from there. Flat-topped peaks (small eps) and
         the ring of maxima a donut has for D > 1 make tighter values cost iterations for
         velocity changes nobody can measure
-    max_iter : optimiser iteration cap (250 as in 002 Table I)
+    max_iter : optimiser iteration cap (250 as in [MRM13] Table I)
     learning_rate : gradient-ascent step, in units of the conditional covariance
     """
 
@@ -138,7 +138,7 @@ class PolicyInfo:
     Attributes
     ----------
     mean_velocity : (D,) GMR expectation E~[v | xi] [physical units/s]
-    exploration : eps in [0, 1] from the conditional variance (math.md 4)
+    exploration : eps in [0, 1] from the conditional variance (math.md §4)
     iterations : optimiser iterations spent (0 for the mean policies; for a batched Multi-way
         search the lock-step count, that of the slowest start)
     """
@@ -210,7 +210,7 @@ def _exploration(options: PolicyOptions, variance: np.ndarray) -> float:
 
 
 class MeanPolicy:
-    """The GMR expectation E~[v | xi] (000 Eq. 4): the learning-from-success baseline.
+    """The GMR expectation E~[v | xi] ([GB12] Eq. 4): the learning-from-success baseline.
 
     ``previous`` is validated and otherwise unused.
     """
@@ -230,7 +230,7 @@ class MeanPolicy:
 
 
 class DonutPolicy:
-    """A maximum of the Donut Mixture Model P_DMM(v | xi) (000 Eq. 16, math.md 4).
+    """A maximum of the Donut Mixture Model P_DMM(v | xi) ([GB12] Eq. 16, math.md §4).
 
     Parameters
     ----------
@@ -330,7 +330,7 @@ class DonutPolicy:
 
 
 class BalancedMeanPolicy:
-    """alpha E~[v | xi, theta+] + (1 - alpha) E~[v | xi, theta-] over two class models (001 Eq. 9).
+    """alpha E~[v | xi, theta+] + (1 - alpha) E~[v | xi, theta-] over two class models ([GB11] Eq. 9).
 
     Parameters
     ----------

@@ -1,8 +1,8 @@
-"""Trajectory generation from a velocity policy without a simulator (001 Sect. III, math.md 5).
+"""Trajectory generation from a velocity policy without a simulator ([GB11] Sect. III, math.md §5).
 
     xi_{t+1} = xi_t + xidot_t dt
 
-until the speed falls below a threshold or the time passes a limit (001 uses 1.5 x the longest
+until the speed falls below a threshold or the time passes a limit ([GB11] uses 1.5 x the longest
 demonstration: :data:`DURATION_FACTOR`). Joint limits, when given, clip the integrated position;
 the recorded velocity is the one actually applied.
 """

@@ -1,4 +1,4 @@
-"""Per-dimension standardisation to zero mean and unit variance (001 Sect. III, math.md 1).
+"""Per-dimension standardisation to zero mean and unit variance ([GB11] Sect. III, math.md §1).
 
 Joint positions [rad] and velocities [rad/s] differ in size; the GMM is fitted on standardised
 data and the :class:`Standardizer` travels with the model, so callers keep physical units.

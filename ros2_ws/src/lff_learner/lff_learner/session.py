@@ -1,4 +1,4 @@
-"""Learning sessions (000 Algorithm 1): the rules the trial manager node and in-process experiments
+"""Learning sessions ([GB12] Algorithm 1): the rules the trial manager node and in-process experiments
 share, and the session directory that makes a session resumable. ROS-free.
 
 A session directory holds::
@@ -33,9 +33,9 @@ from lff_common.bags import (DEMO_INFO_TOPIC, PARTIAL_SUFFIX, TRIAL_OUTCOME_TOPI
 
 from lff_common.atomic import atomic_write
 
-#: How a human grade scales the merged trial's point weights (000 Sect. 8 tutelage). A trial
+#: How a human grade scales the merged trial's point weights ([GB12] Sect. 8 tutelage). A trial
 #: graded better than the previous one pulls the model towards it twice as hard (the seeds'
-#: best higher-dimensional searcher, 000 Sect. 7 model 6, stays near the latest improving
+#: best higher-dimensional searcher, [GB12] Sect. 7 model 6, stays near the latest improving
 #: attempt); one graded worse still teaches what not to do, but pulls half as hard; "no change"
 #: is the plain sample-and-merge update.
 GRADE_WEIGHTS = {-1: 0.5, 0: 1.0, 1: 2.0}

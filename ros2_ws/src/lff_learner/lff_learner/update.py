@@ -1,4 +1,4 @@
-"""Sample-and-merge: the constant-cost model update after a trial (000 Sect. 3.3.1 and 4.3).
+"""Sample-and-merge: the constant-cost model update after a trial ([GB12] Sect. 3.3.1 and 4.3).
 
 From a mixture theta fitted on data of total weight N (the point count, or with rewards the
 accrued total reward) and a new trial of N' points:
@@ -9,7 +9,7 @@ accrued total reward) and a new trial of N' points:
 3. run weighted EM from theta with K held.
 
 The EM works on M + N' points whatever the number of earlier trials, so the cost of an update does
-not grow with the history. With rewards (000 Sect. 4.3) every point carries its trajectory's reward
+not grow with the history. With rewards ([GB12] Sect. 4.3) every point carries its trajectory's reward
 and the model's total weight is the reward accrued, which is what replaces N.
 """
 from __future__ import annotations
@@ -31,7 +31,7 @@ def sample_and_merge(model: GaussianMixture, trajectory_points: object, random_s
     model : fitted GaussianMixture with ``total_weight_`` > 0 (fitted on data)
     trajectory_points : (N', d) the trial's points, in the model's units
     random_state : None, int or Generator for the draws from the model
-    reward : the trial's reward >= 0 (000 Sect. 4.3), None (or NaN) for the unweighted update
+    reward : the trial's reward >= 0 ([GB12] Sect. 4.3), None (or NaN) for the unweighted update
     weight : extra multiplier >= 0 of the trial's point weights (human grades)
 
     Returns

@@ -1,4 +1,4 @@
-"""Conditioning a mixture (GMR, math.md 2): hand-computed cases, a textbook Schur complement via
+"""Conditioning a mixture (GMR, math.md §2): hand-computed cases, a textbook Schur complement via
 explicit inverses, and regression of a known function."""
 import numpy as np
 import pytest

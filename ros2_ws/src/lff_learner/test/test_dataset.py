@@ -1,5 +1,5 @@
 """Demonstrations to state-velocity points: velocities from stamps, rest trimming, smoothing,
-weights and labels, and the fixed point at rest that trimming removes (math.md 5)."""
+weights and labels, and the fixed point at rest that trimming removes (math.md §5)."""
 import math
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""The Donut distribution (math.md 3) against scipy: densities, integrals, maxima, gradients."""
+"""The Donut distribution (math.md §3) against scipy: densities, integrals, maxima, gradients."""
 import math
 
 import numpy as np

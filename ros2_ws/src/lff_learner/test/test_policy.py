@@ -16,7 +16,7 @@ IDENTITY = Standardizer.from_parameters([0.0, 0.0], [1.0, 1.0])
 
 
 def math_md_radii(d, eps, lambda_max=3.0, g=2.0):
-    """(r_a, r_b) from math.md 3, written out independently of lff_learner.donut."""
+    """(r_a, r_b) from math.md §3, written out independently of lff_learner.donut."""
     c = (g - 1) / g
     rb0 = (g * c ** (d / (d + 2)) - (g - 1)) ** (-1 / d)
     ra0 = rb0 * c ** (1 / (d + 2))
@@ -26,7 +26,7 @@ def math_md_radii(d, eps, lambda_max=3.0, g=2.0):
 
 
 def math_md_width(d, eps, g=2.0):
-    """lambda(eps), math.md 3 (000 Eq. 10)."""
+    """lambda(eps), math.md §3 ([GB12] Eq. 10)."""
     ra, rb = math_md_radii(d, eps)
     return math.sqrt(2 * math.log(g / (g - 1) * (ra / rb) ** (d + 2)) / (ra ** 2 - rb ** 2))
 

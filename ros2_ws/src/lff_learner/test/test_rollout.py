@@ -1,4 +1,4 @@
-"""Trajectory generation (math.md 5) with stand-in policies whose trajectories are known."""
+"""Trajectory generation (math.md §5) with stand-in policies whose trajectories are known."""
 import numpy as np
 import pytest
 

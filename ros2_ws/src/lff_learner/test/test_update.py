@@ -1,4 +1,4 @@
-"""Sample-and-merge (000 Sect. 3.3.1, 4.3): constant cost, movement towards the trial, weights."""
+"""Sample-and-merge ([GB12] Sect. 3.3.1, 4.3): constant cost, movement towards the trial, weights."""
 import time
 
 import numpy as np

@@ -1,5 +1,5 @@
 <!--
-WAM Basket (000 Sect. 4.1, 001 Sect. IV-B): a catapult on a stand beside the arm launches a
+WAM Basket ([GB12] Sect. 4.1, [GB11] Sect. IV-B): a catapult on a stand beside the arm launches a
 ball at a basket on the wall opposite; lff_sim_bridge/tasks/basket.py documents the task.
 
 The start pose is the task's: shoulder_pitch 0.6, elbow_pitch 1.2, wrist_yaw -1.5708,

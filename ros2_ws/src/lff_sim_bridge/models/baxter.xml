@@ -1,6 +1,6 @@
 <!--
 Rethink Robotics Baxter: two 7 DOF arms and the head pan joint, written for this project from the
-published kinematics in shared/design/robots.md (RethinkRobotics baxter_common
+published kinematics in docs/robots.md (RethinkRobotics baxter_common
 baxter_description). The pedestal and the torso are fixed to the world, the torso frame ("base")
 0.93 m above the floor; head_nod is not modelled (the issue asks for the 14 arm joints and
 head_pan).

@@ -1,5 +1,5 @@
 <!--
-WAM FlipUp (000 Sect. 4.1, 001 Sect. IV-A): a square foam block lies at the edge of a bench, its
+WAM FlipUp ([GB12] Sect. 4.1, [GB11] Sect. IV-A): a square foam block lies at the edge of a bench, its
 near end protruding towards the robot. The hand comes from below: it starts 0.14 m under the
 block and meets the protruding end on its way up, lifting it with wam/shoulder_pitch_joint
 (lff_sim_bridge/tasks/flipup.py documents the task).

@@ -1,6 +1,6 @@
 <!--
 SoftBank/Aldebaran NAO H25 V4, written for this project from the published kinematics in
-shared/design/robots.md (ros-naoqi nao_robot nao_description, naoV40 URDF). 26 joints as the real
+docs/robots.md (ros-naoqi nao_robot nao_description, naoV40 URDF). 26 joints as the real
 robot reports them; RHipYawPitch is driven by the LHipYawPitch motor on the real robot, so here it
 follows LHipYawPitch through a joint equality and has no servo of its own: 25 DOF, 25 servos.
 

@@ -1,5 +1,5 @@
 <!--
-NAO basket throw (002 Sect. VI): a ball in NAO's right hand, a basket on the floor 0.40 m in
+NAO basket throw ([MRM13] Sect. VI): a ball in NAO's right hand, a basket on the floor 0.40 m in
 front of the robot; lff_sim_bridge/tasks/nao_basket.py documents the task.
 
 The start pose is the task's: right arm straight (RShoulderRoll 0, RElbowYaw 0, RElbowRoll at

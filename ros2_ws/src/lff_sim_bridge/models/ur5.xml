@@ -1,6 +1,6 @@
 <!--
 Universal Robots UR5, 6 DOF arm, written for this project from the published kinematics in
-shared/design/robots.md (ros-industrial universal_robot ur_description, config/ur5; with all
+docs/robots.md (ros-industrial universal_robot ur_description, config/ur5; with all
 joints at 0 the arm is stretched out horizontally along +x).
 
 What the file holds (lff_sim_bridge/README.md, "Model files"):

@@ -1,6 +1,6 @@
 <!--
 Barrett WAM, 7 DOF arm, written for this project from the published kinematics in
-shared/design/robots.md (URDF chain of jhu-lcsr/barrett_model, DH from the WAM user manual).
+docs/robots.md (URDF chain of jhu-lcsr/barrett_model, DH from the WAM user manual).
 
 What the file holds (lff_sim_bridge/README.md, "Model files"):
   - joints named like the ROS driver's (wam/base_yaw_joint ...), `range` = joint limits [rad],

@@ -1,4 +1,4 @@
-"""The model files against shared/design/robots.md.
+"""The model files against docs/robots.md.
 
 The reference values below are typed in by hand from robots.md (never read back from the
 models): JOINTS[robot] = (ROS joint name, lower [rad], upper [rad], velocity [rad/s], effort

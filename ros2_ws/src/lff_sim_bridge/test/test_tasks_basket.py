@@ -1,5 +1,5 @@
 """WAM Basket: the catapult scene, a launch decided around the middle of the motion that grows
-smoothly with the hand's speed, and scripted attempts judged as documented (000 Sect. 4.3:
+smoothly with the hand's speed, and scripted attempts judged as documented ([GB12] Sect. 4.3:
 reward exp(-|y|)).
 
 Heights are checked against the scene's geometry and the ball's recorded trajectory, not

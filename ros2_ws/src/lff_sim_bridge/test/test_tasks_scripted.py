@@ -95,7 +95,7 @@ def test_each_task_names_its_attempts(name):
 
 @pytest.mark.parametrize("name", ["flipup", "basket", "nao_basket"])
 def test_the_mean_of_the_two_reference_failures_fails_too_slow(name):
-    """Their midpoint (where Balanced Mean starts, 001) and their harmonic mean (where a mean
+    """Their midpoint (where Balanced Mean starts, [GB11]) and their harmonic mean (where a mean
     velocity over position lands when each failure counts by the time it spends there, as in
     one mixture fitted to both) both lie below the window: averaging them does not succeed."""
     task = get_task(name)

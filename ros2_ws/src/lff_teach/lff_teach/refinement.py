@@ -1,6 +1,6 @@
-"""Data refinement of 002 Sect. IV: from a human's elbow roll to a NAO RShoulderPitch throw.
+"""Data refinement of [MRM13] Sect. IV: from a human's elbow roll to a NAO RShoulderPitch throw.
 
-The NAO's forearm is too short to throw with the elbow (002: 5 cm at best), so the human elbow
+The NAO's forearm is too short to throw with the elbow ([MRM13]: 5 cm at best), so the human elbow
 roll, the joint a skeleton tracker follows best, drives the robot's shoulder pitch. The steps:
 
 1. thresholds: keep the elbow's extension only, from the last sample at or above
@@ -10,7 +10,7 @@ roll, the joint a skeleton tracker follows best, drives the robot's shoulder pit
    represent;
 2. timing: the valid samples (dropped skeleton frames leave gaps) are resampled to a uniform
    ``rate`` (30 fps, the tracker's) by linear interpolation; a gap longer than ``max_gap`` or
-   fewer than ``min_samples`` valid samples make the throw too sparse to use (002 dropped 2 of 36
+   fewer than ``min_samples`` valid samples make the throw too sparse to use ([MRM13] dropped 2 of 36
    throws for this), never interpolated over;
 3. rescaling: the demonstration's angle range [min, max] is mapped linearly onto ``target``,
    by default the whole RShoulderPitch range: the most bent elbow to ``target[0]`` (arm up and
@@ -27,7 +27,7 @@ from lff_common import validation
 from lff_common.bags import SkeletonFrame
 from lff_teach.skeleton import ArmTrack, track_right_arm
 
-#: NAO H25 V4 right-arm joint limits [rad] (shared/design/robots.md).
+#: NAO H25 V4 right-arm joint limits [rad] (docs/robots.md).
 NAO_RIGHT_ARM_LIMITS = {
     "RShoulderPitch": (-2.08567, 2.08567),
     "RShoulderRoll": (-1.32645, 0.314159),
@@ -205,7 +205,7 @@ def rescale_range(values: np.ndarray, target: tuple[float, float]) -> np.ndarray
 
 def refine_throw(stamps: np.ndarray, elbow_roll: np.ndarray,
                  settings: ThrowRefinement = ThrowRefinement()) -> tuple[np.ndarray, np.ndarray]:
-    """The human elbow roll of one throw as a NAO RShoulderPitch trajectory (002 Sect. IV).
+    """The human elbow roll of one throw as a NAO RShoulderPitch trajectory ([MRM13] Sect. IV).
 
     Parameters
     ----------

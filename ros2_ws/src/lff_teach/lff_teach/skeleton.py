@@ -1,4 +1,4 @@
-"""Tracked skeleton frames and the right-arm angles of 002 Sect. III (math.md 7).
+"""Tracked skeleton frames and the right-arm angles of [MRM13] Sect. III (math.md §7).
 
 Sensor frame
 ------------
@@ -12,7 +12,7 @@ w = right_hand - right_elbow)
 - Eq. 1, shoulder roll: alpha = pi/2 - arccos(u.v / |u||v|): 0 with the arm in the sagittal
   plane (down, forward or up), +pi/2 with the arm raised sideways along the shoulder line.
   NAO's RShoulderRoll is negative outwards, so RShoulderRoll = -alpha.
-- Eq. 2, shoulder pitch: beta from v projected on the sagittal plane (y, z). 002 prints "the
+- Eq. 2, shoulder pitch: beta from v projected on the sagittal plane (y, z). [MRM13] prints "the
   XY plane" and branch constants that give -2 pi for an arm hanging straight down; the form
   used here keeps its three branches on the signs of z_v and y_v, with
   psi = arccos(y_v / |P(v)|), |P(v)| = sqrt(y_v^2 + z_v^2):
@@ -54,7 +54,7 @@ DROP_REASONS = (MISSING_JOINT, NON_FINITE, LOW_CONFIDENCE, DEGENERATE_LIMB)
 
 
 class ArmAngles(NamedTuple):
-    """Right-arm angles [rad] of 002 Eqs. 1-4, each an array of shape (T,)."""
+    """Right-arm angles [rad] of [MRM13] Eqs. 1-4, each an array of shape (T,)."""
 
     roll: np.ndarray
     pitch: np.ndarray
@@ -92,7 +92,7 @@ class ArmTrack:
 
 def arm_angles(neck: np.ndarray, shoulder: np.ndarray, elbow: np.ndarray,
                hand: np.ndarray) -> ArmAngles:
-    """Right-arm angles of 002 Eqs. 1-4 (fixed forms in the module docstring).
+    """Right-arm angles of [MRM13] Eqs. 1-4 (fixed forms in the module docstring).
 
     Parameters
     ----------

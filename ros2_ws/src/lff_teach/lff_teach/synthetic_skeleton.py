@@ -1,6 +1,6 @@
 """Synthetic "Throw Over Head" skeleton streams: 12 actors x 3 repetitions at 30 fps.
 
-A stand-in for the IAS-Lab Action Dataset throws of 002 Sect. VI: the arm is raised with the
+A stand-in for the IAS-Lab Action Dataset throws of [MRM13] Sect. VI: the arm is raised with the
 elbow bending until the ball is behind the head, the limb extends quickly and the ball is
 released, then the arm follows through and comes back down. Each actor has their own body
 (limb lengths, shoulder width, height, distance to and angle towards the sensor) and style
@@ -8,7 +8,7 @@ released, then the arm follows through and comes back down. Each actor has their
 repetitions vary a little around the actor's style. The tracker adds depth-dependent position
 noise, joints it tracks with low confidence, joints it loses (confidence 0, reported at the
 origin, as NaN, or left out of the frame) and whole frames it skips. Two of the 36 throws
-(chosen from the seed) lose the right elbow and hand for most of the extension, as 002 found two
+(chosen from the seed) lose the right elbow and hand for most of the extension, as [MRM13] found two
 throws with too few skeleton samples to use.
 
 Positions are in the sensor frame of :mod:`lff_teach.skeleton` (x lateral, y up, z away from

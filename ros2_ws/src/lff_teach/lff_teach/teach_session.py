@@ -17,7 +17,7 @@ A take
   (:data:`NAO_ARM_JOINTS`); frames the tracker got wrong (a missing, non-finite, low-confidence
   or collapsed arm joint), malformed messages and frames not newer than the last one are dropped
   and counted, never mapped. The bag gets the raw frames on /skeleton, the unrefined mapped
-  angles on :data:`MAPPED_JOINTS_TOPIC`, and at stop the refined throw (002 Sect. IV) on
+  angles on :data:`MAPPED_JOINTS_TOPIC`, and at stop the refined throw ([MRM13] Sect. IV) on
   /joint_states: RShoulderPitch alone, 30 fps, header stamps on the frames' clock, logged at the
   receive time of the first frame plus the stamp's offset from that frame's.
 - ``stop`` writes /lff/demo_info (labelled when the take was started with a label) and closes
@@ -168,7 +168,7 @@ class _Take:
 
 
 def nao_arm_angles(angles: ArmAngles) -> np.ndarray:
-    """Right-arm angles of 002 Eqs. 1-4 as NAO joints (math.md 7).
+    """Right-arm angles of [MRM13] Eqs. 1-4 as NAO joints (math.md §7).
 
     Parameters
     ----------

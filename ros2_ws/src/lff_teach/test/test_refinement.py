@@ -1,4 +1,4 @@
-"""Refinement of 002 Sect. IV: thresholds, 30 fps timing, rescaling into the NAO's
+"""Refinement of [MRM13] Sect. IV: thresholds, 30 fps timing, rescaling into the NAO's
 RShoulderPitch limits, and rejection of throws too sparse to use."""
 import numpy as np
 import pytest

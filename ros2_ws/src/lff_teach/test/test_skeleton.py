@@ -1,4 +1,4 @@
-"""Skeleton to NAO arm angles (002 Eqs. 1-4, math.md 7) against hand-computed poses and an
+"""Skeleton to NAO arm angles ([MRM13] Eqs. 1-4, math.md §7) against hand-computed poses and an
 independent atan2 formulation; frames with unusable joints are dropped and counted."""
 import numpy as np
 import pytest

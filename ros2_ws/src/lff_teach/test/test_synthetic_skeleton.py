@@ -1,4 +1,4 @@
-"""Synthetic Throw Over Head actors (002 Sect. VI): 12 actors x 3 throws at 30 fps,
+"""Synthetic Throw Over Head actors ([MRM13] Sect. VI): 12 actors x 3 throws at 30 fps,
 reproducible, varied, with tracker errors, and two throws too sparse to use."""
 import numpy as np
 import pytest

@@ -1,9 +1,9 @@
 """The project's task scenes and their monitors, one module per task.
 
-- :mod:`.flipup` -- WAM FlipUp (000 Sect. 4.1, 001 Sect. IV-A): flip a foam block on its end;
-- :mod:`.basket` -- WAM Basket (000 Sect. 4.1, 001 Sect. IV-B): launch a ball with a catapult
+- :mod:`.flipup` -- WAM FlipUp ([GB12] Sect. 4.1, [GB11] Sect. IV-A): flip a foam block on its end;
+- :mod:`.basket` -- WAM Basket ([GB12] Sect. 4.1, [GB11] Sect. IV-B): launch a ball with a catapult
   into a basket on the wall;
-- :mod:`.nao_basket` -- NAO basket throw (002 Sect. VI): throw a ball into a basket 0.40 m in
+- :mod:`.nao_basket` -- NAO basket throw ([MRM13] Sect. VI): throw a ball into a basket 0.40 m in
   front of the robot.
 
 Each task is 1-D (one controlled joint, every other joint holds) and names its scripted

@@ -1,7 +1,7 @@
 """What the two ball-throwing monitors share: following a free ball through its flight.
 
 :class:`BallTracker` watches a free-joint ball once per control period: the first contact it
-makes with anything but its launcher (where a throw is judged, 000 Sect. 4.3), the first time
+makes with anything but its launcher (where a throw is judged, [GB12] Sect. 4.3), the first time
 it comes down through a given height (where it crosses a basket's rim), and how long it has
 been nearly still.
 """

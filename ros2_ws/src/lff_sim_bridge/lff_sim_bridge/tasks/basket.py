@@ -1,8 +1,8 @@
-"""WAM Basket (000 Sect. 4.1 and 4.3, 001 Sect. IV-B): launch a ball with a catapult into a basket.
+"""WAM Basket ([GB12] Sect. 4.1 and 4.3, [GB11] Sect. IV-B): launch a ball with a catapult into a basket.
 
 The scene (``models/basket.xml``): a catapult stands beside the arm, its throwing arm pointing
 back towards the robot with a 40 mm ball in its cup, its pad forward of the pivot (set 20 deg up
-on the lever) under the WAM's palm, which starts touching it (1 mm gap, 000: "the robot's end
+on the lever) under the WAM's palm, which starts touching it (1 mm gap, [GB12]: "the robot's end
 effector already touching the catapult"). ``wam/shoulder_pitch_joint`` drives the hand down
 and forward, from 0.6 to 0.84 rad: the palm presses the pad, turning the lever 5-7 times as fast
 as the shoulder, for the first 40 % of the way. The lever leaves the palm, at 44-48 % of the

@@ -1,10 +1,10 @@
-"""WAM FlipUp (000 Sect. 4.1 and 4.3, 001 Sect. IV-A): make a foam block stand on its end.
+"""WAM FlipUp ([GB12] Sect. 4.1 and 4.3, [GB11] Sect. IV-A): make a foam block stand on its end.
 
 The scene (``models/flipup.xml``): a square foam block, 0.12 x 0.058 x 0.058 m and 12 g, lies on
 a bench (top 0.504 m), its near end protruding 42 mm over the bench's edge towards the robot.
 ``wam/shoulder_pitch_joint`` (the one joint with the lever arm for the job: the WAM's wrist
 joints move the hand at most 0.12 m/s at their 2 rad/s limit) swings the hand up from 1.66 to
-1.2 rad. The hand starts 0.14 m below the block and comes from below (000 Sect. 4.1): the rim
+1.2 rad. The hand starts 0.14 m below the block and comes from below ([GB12] Sect. 4.1): the rim
 of its palm, which faces the bench, meets the block's underside on its way up, when the joint
 has travelled 35 % of the way, near the peak of a bell-shaped velocity profile, and has slid
 off the block 0.05 rad later: the block's flight, and so the outcome, is set by the hand's
@@ -18,10 +18,10 @@ point (64.2 deg from lying) to land on its end:
   reward ``exp(-|phidot(t*)| / 6)``, t* the first instant it is upright;
 - success: upright within 10 deg and nearly still for 1 s, reward 1.
 
-``phi`` is the block's tilt from the bench's normal [rad] (000 Sect. 4.3): +pi/2 lying as it
+``phi`` is the block's tilt from the bench's normal [rad] ([GB12] Sect. 4.3): +pi/2 lying as it
 starts, 0 standing on its far end, -pi/2 toppled; ``phidot`` its rate [rad/s].
 
-The too-much reward: 000 Sect. 4.3 prints ``exp(-6 |phidot|)`` and calls 6 "a scaling constant
+The too-much reward: [GB12] Sect. 4.3 prints ``exp(-6 |phidot|)`` and calls 6 "a scaling constant
 to account for the magnitude difference between phi and phidot". A toppling block passes
 upright at several rad/s, several times the |phi| of any fall-back (at most pi/2 rad), so the
 constant must scale |phidot| down to phi's range: ``|phidot| / 6``. Read literally, the reward
@@ -55,7 +55,7 @@ FELL_BACK = math.radians(85.0)
 TOPPLED = math.radians(-45.0)
 """A block tilted beyond this has toppled over its far edge [rad]."""
 RATE_SCALE = 6.0
-"""000 Sect. 4.3's scaling constant: the too-much reward is exp(-|phidot| / RATE_SCALE)
+"""[GB12] Sect. 4.3's scaling constant: the too-much reward is exp(-|phidot| / RATE_SCALE)
 [rad/s] (module docstring)."""
 HAND_MOVED = 0.01
 """The hand has set out once its joint is this far from the start [rad] ..."""

@@ -1,4 +1,4 @@
-"""NAO basket throw (002 Sect. VI): throw a ball into a basket 0.40 m in front of the robot.
+"""NAO basket throw ([MRM13] Sect. VI): throw a ball into a basket 0.40 m in front of the robot.
 
 The scene (``models/nao_basket.xml``): NAO (torso fixed) holds a 50 mm foam ball in its right
 hand, the straight arm raised up and back (``RShoulderPitch`` -2.0 rad, 25 deg behind the
@@ -17,7 +17,7 @@ much the same too (a little less than elsewhere at the release), so the ball's f
 a speed on which the throws disagree by about +-25 %. Rescaled into these 1.1 rad, the 34
 usable synthetic throws (``lff_teach.synthetic_skeleton``, seed 0) let go of it at
 2.4-5.6 rad/s and 12 of them land in the basket, 15 short, 7 long (the top-level ``tools/human_throws.py``;
-002 found 11 of its 34 in).
+[MRM13] found 11 of its 34 in).
 Into a range ending at -1.3 rad they were all but one short: the refinement's time scale is the
 human's, so the narrower the range, the slower the throw.
 

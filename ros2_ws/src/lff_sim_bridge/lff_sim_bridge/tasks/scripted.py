@@ -30,7 +30,7 @@ PEAK_FACTOR = 1.875
 REFERENCE_FACTORS = (0.4, 1.3)
 """Peak velocities of the reference failures, as multiples of the success window's centre: far
 too slow and clearly too fast, as a person who failed once far too gently and once too hard.
-Asymmetric, so that the mean of the two fails too (001 Sect. V), whichever mean a learner
+Asymmetric, so that the mean of the two fails too ([GB11] Sect. V), whichever mean a learner
 lands on: their midpoint (0.85 times the centre, where Balanced Mean starts) and their harmonic
 mean (0.61: a mixture fitted to both weighs each by the time it spends at a position, which
 pulls its mean velocity from the midpoint towards there) both lie below the window. No pair
