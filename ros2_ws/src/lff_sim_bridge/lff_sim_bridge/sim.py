@@ -32,6 +32,8 @@ from typing import Mapping, Sequence
 import mujoco
 import numpy as np
 
+from lff_common import validation
+
 from .assets import model_path
 from .robot import Robot, load_robot
 from .task import Outcome, Task, get_task
@@ -366,10 +368,8 @@ def _checked_task(task: Task | str | None, robot: Robot) -> Task | None:
 
 def _periods(control_rate: float, timestep: float) -> tuple[float, float, int]:
     """(timestep, control period, substeps per period), checked."""
-    if not (math.isfinite(timestep) and timestep > 0.0):
-        raise ValueError(f"timestep: expected a positive time in s, got {timestep}")
-    if not (math.isfinite(control_rate) and control_rate > 0.0):
-        raise ValueError(f"control_rate: expected a positive rate in Hz, got {control_rate}")
+    validation.positive(timestep, "timestep")
+    validation.positive(control_rate, "control_rate")
     period = 1.0 / control_rate
     substeps = round(period / timestep)
     if substeps < 1 or abs(substeps * timestep - period) > 1e-9 * period:

@@ -33,6 +33,8 @@ from typing import Mapping
 import mujoco
 import numpy as np
 
+from lff_common import validation
+
 TASKS_PACKAGE = f"{__package__}.tasks"
 
 
@@ -57,17 +59,12 @@ class Outcome:
     note: str = ""
 
     def __post_init__(self) -> None:
-        if not isinstance(self.success, (bool, np.bool_)):
-            raise ValueError(f"success: expected a bool, got {self.success!r}")
-        if not isinstance(self.failure_mode, str) or (self.success and self.failure_mode):
-            raise ValueError(f"failure_mode: expected a str, empty on success; got "
-                             f"{self.failure_mode!r} with success={self.success}")
-        if not (math.isnan(self.reward) or 0.0 <= self.reward <= 1.0):
-            raise ValueError(f"reward: expected a value in [0, 1] or NaN, got {self.reward}")
-        if not (math.isfinite(self.time) and self.time >= 0.0):
-            raise ValueError(f"time: expected a finite time >= 0 s, got {self.time}")
-        if not isinstance(self.note, str):
-            raise ValueError(f"note: expected a str, got {self.note!r}")
+        validation.flag(self.success, "success")
+        if validation.text(self.failure_mode, "failure_mode") and self.success:
+            raise ValueError(f"failure_mode must be empty on success, got {self.failure_mode!r}")
+        validation.unit_interval_or_nan(self.reward, "reward")
+        validation.positive(self.time, "time", allow_zero=True)
+        validation.text(self.note, "note")
 
 
 class Task(abc.ABC):

@@ -152,7 +152,7 @@ def test_substeps_make_one_control_period_per_step():
     assert sim.time == pytest.approx(0.004)
     with pytest.raises(ValueError, match="control_rate: the period 1/300.0 s must be a whole"):
         Simulation("wam", control_rate=300.0, timestep=0.002)
-    with pytest.raises(ValueError, match="timestep: expected a positive time"):
+    with pytest.raises(ValueError, match="timestep must be > 0"):
         Simulation("wam", timestep=-1.0)
     with pytest.raises(ValueError, match="hold_gain: expected 0 <= hold_gain < control_rate"):
         Simulation("wam", hold_gain=600.0)

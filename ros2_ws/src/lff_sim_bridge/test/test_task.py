@@ -208,10 +208,10 @@ def test_task_by_name_in_the_simulation(registry, scene):
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    (dict(success=True, failure_mode="too_much", time=1.0), "failure_mode: .* empty on success"),
-    (dict(success=False, reward=1.5, time=1.0), r"reward: expected a value in \[0, 1\] or NaN"),
-    (dict(success=False, time=math.nan), "time: expected a finite time"),
-    (dict(success="yes", time=1.0), "success: expected a bool"),
+    (dict(success=True, failure_mode="too_much", time=1.0), "failure_mode must be empty on success"),
+    (dict(success=False, reward=1.5, time=1.0), r"reward must be in \[0, 1\] or NaN"),
+    (dict(success=False, time=math.nan), "time must be finite"),
+    (dict(success="yes", time=1.0), "success must be a bool"),
 ])
 def test_outcome_is_validated(kwargs, message):
     with pytest.raises(ValueError, match=message):

@@ -13,7 +13,7 @@ import pytest
 
 from lff_sim_bridge.sim import Simulation
 from lff_sim_bridge.tasks.basket import Basket
-from lff_sim_bridge.tasks.scripted import minimum_jerk, play, attempt_states
+from lff_sim_bridge.tasks.scripted import attempt_states, minimum_jerk
 
 
 @pytest.fixture(scope="module")

@@ -8,7 +8,7 @@ import pytest
 
 from lff_sim_bridge.sim import Simulation
 from lff_sim_bridge.tasks.nao_basket import NaoBasket
-from lff_sim_bridge.tasks.scripted import play, attempt_states
+from lff_sim_bridge.tasks.scripted import attempt_states
 
 
 @pytest.fixture(scope="module")

@@ -47,10 +47,10 @@ def test_profile_is_a_bell_peaking_at_1_875_times_the_mean_velocity():
 
 
 @pytest.mark.parametrize("args, message", [
-    ((math.nan, 1.0, 0.5, DT), "q0: expected a finite number"),
-    ((0.0, math.inf, 0.5, DT), "q1: expected a finite number"),
-    ((0.0, 1.0, 0.0, DT), "duration: expected a positive time"),
-    ((0.0, 1.0, 0.5, -DT), "dt: expected a positive time"),
+    ((math.nan, 1.0, 0.5, DT), "q0 must be finite"),
+    ((0.0, math.inf, 0.5, DT), "q1 must be finite"),
+    ((0.0, 1.0, 0.0, DT), "duration must be > 0"),
+    ((0.0, 1.0, 0.5, -DT), "dt must be > 0"),
 ])
 def test_minimum_jerk_rejects_bad_arguments(args, message):
     with pytest.raises(ValueError, match=message):
@@ -63,13 +63,13 @@ def test_attempt_with_a_peak_velocity():
     assert attempt.peak_velocity(1.75) == pytest.approx(1.3)
     v = minimum_jerk(1.75, attempt.end_position, attempt.duration, DT)
     assert np.abs(v).max() == pytest.approx(1.3, rel=1e-4)
-    with pytest.raises(ValueError, match="peak_velocity: expected a positive velocity"):
+    with pytest.raises(ValueError, match="peak_velocity must be > 0"):
         Attempt.with_peak(0.0, 1.0, 0.0)
     with pytest.raises(ValueError, match="end: the attempt must move the joint"):
         Attempt.with_peak(1.0, 1.0, 1.0)
-    with pytest.raises(ValueError, match="duration: expected a positive time"):
+    with pytest.raises(ValueError, match="duration must be > 0"):
         Attempt(duration=-1.0, end_position=0.0)
-    with pytest.raises(ValueError, match="end_position: expected a finite number"):
+    with pytest.raises(ValueError, match="end_position must be finite"):
         Attempt(duration=1.0, end_position=math.nan)
 
 

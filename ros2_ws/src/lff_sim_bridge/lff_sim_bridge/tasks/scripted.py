@@ -20,6 +20,8 @@ from typing import TYPE_CHECKING, Iterator, Mapping
 
 import numpy as np
 
+from lff_common import validation
+
 from ..task import Outcome, Task
 
 if TYPE_CHECKING:
@@ -36,20 +38,6 @@ mean (0.61: a mixture fitted to both weighs each by the time it spends at a posi
 pulls its mean velocity from the midpoint towards there) both lie below the window. No pair
 with both above it exists within the velocity limits: the harmonic mean stays near the slower
 failure."""
-
-
-def _finite(value: float, field: str) -> float:
-    number = float(value)
-    if not math.isfinite(number):
-        raise ValueError(f"{field}: expected a finite number, got {value}")
-    return number
-
-
-def _positive(value: float, field: str, unit: str) -> float:
-    number = float(value)
-    if not (math.isfinite(number) and number > 0.0):
-        raise ValueError(f"{field}: expected a positive {unit}, got {value}")
-    return number
 
 
 def minimum_jerk(q0: float, q1: float, duration: float, dt: float) -> np.ndarray:
@@ -74,9 +62,9 @@ def minimum_jerk(q0: float, q1: float, duration: float, dt: float) -> np.ndarray
     ValueError
         For a non-finite position or a duration or period that is not positive.
     """
-    start, end = _finite(q0, "q0"), _finite(q1, "q1")
-    total = _positive(duration, "duration", "time in s")
-    period = _positive(dt, "dt", "time in s")
+    start, end = validation.real(q0, "q0"), validation.real(q1, "q1")
+    total = validation.positive(duration, "duration")
+    period = validation.positive(dt, "dt")
     steps = max(1, math.ceil(total / period - 1e-9))
     s = np.minimum(np.arange(steps + 1) * period / total, 1.0)
     position = start + (end - start) * s**3 * (10.0 - 15.0 * s + 6.0 * s**2)
@@ -97,22 +85,23 @@ class Attempt:
     end_position: float
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "duration", _positive(self.duration, "duration", "time in s"))
-        object.__setattr__(self, "end_position", _finite(self.end_position, "end_position"))
+        object.__setattr__(self, "duration", validation.positive(self.duration, "duration"))
+        object.__setattr__(self, "end_position", validation.real(self.end_position, "end_position"))
 
     @classmethod
     def with_peak(cls, start: float, end: float, peak_velocity: float) -> "Attempt":
         """The attempt from ``start`` to ``end`` [rad] whose velocity peaks at ``peak_velocity``
         [rad/s] (magnitude)."""
-        peak = _positive(peak_velocity, "peak_velocity", "velocity in rad/s")
-        distance = abs(_finite(end, "end") - _finite(start, "start"))
+        peak = validation.positive(peak_velocity, "peak_velocity")
+        distance = abs(validation.real(end, "end") - validation.real(start, "start"))
         if distance == 0.0:
             raise ValueError("end: the attempt must move the joint (end == start)")
         return cls(duration=PEAK_FACTOR * distance / peak, end_position=end)
 
     def peak_velocity(self, start: float) -> float:
         """The peak speed [rad/s] of this attempt from ``start`` [rad]."""
-        return PEAK_FACTOR * abs(self.end_position - _finite(start, "start")) / self.duration
+        distance = abs(self.end_position - validation.real(start, "start"))
+        return PEAK_FACTOR * distance / self.duration
 
 
 class ScriptedTask(Task):

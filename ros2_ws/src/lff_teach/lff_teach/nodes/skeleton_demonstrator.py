@@ -33,7 +33,7 @@ from sensor_msgs.msg import JointState
 
 from lff_msgs.msg import Skeleton
 from lff_msgs.srv import StartDemo, StopDemo
-from lff_common.bags import SKELETON_TOPIC, SKELETON_TYPE, skeleton_message
+from lff_common.bags import SKELETON_TYPE, skeleton_message
 from lff_common.bags import SkeletonFrame
 from lff_common.ros.calls import call, stamp_ns, wait_for_match
 from lff_common.ros.parameters import declare_parameters
