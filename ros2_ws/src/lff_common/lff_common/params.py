@@ -14,7 +14,7 @@ in-process experiments build the same configs from the same tables, so a session
 and one over DDS run with the same values.
 
 Values arrive as rcl gives them: an integer where a double is meant (``-p rate:=500``), ``None``
-or an empty byte array for an empty list. Both are normalised here.
+for an empty list given as "not set". Both are normalised here.
 """
 from __future__ import annotations
 
@@ -222,7 +222,7 @@ class ParameterTable:
 
 
 def _sequence(value: Any, name: str) -> tuple:
-    # rcl hands an empty list over as None (command line, YAML) or as an empty byte array.
+    # rcl hands an empty list over as None (command line, YAML: "not set") or as [].
     if value is None:
         return ()
     if isinstance(value, (str, bytes)) or not hasattr(value, "__iter__"):
