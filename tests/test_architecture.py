@@ -22,9 +22,10 @@ ROS_PACKAGES = {"rclpy", "rcl_interfaces", "sensor_msgs", "std_msgs", "std_srvs"
                 "geometry_msgs", "ament_index_python", *ALLOWED, "lff_msgs"}
 
 
-def modules(package):
-    """(path, imported top-level module names, imported dotted names) of a package's code."""
-    for path in sorted((SRC / package / package).rglob("*.py")):
+def modules(package, folder=None):
+    """(path, imported top-level module names, imported dotted names) of a package's code (or
+    of its ``folder``, e.g. "test")."""
+    for path in sorted((SRC / package / (folder or package)).rglob("*.py")):
         tree = ast.parse(path.read_text(), str(path))
         dotted = set()
         for node in ast.walk(tree):
@@ -48,6 +49,14 @@ def declared(package):
 @pytest.mark.parametrize("package", sorted(ALLOWED))
 def test_no_package_imports_one_above_it_or_a_sibling(package):
     wrong = {f"{path.relative_to(SRC)}: {name}" for path, tops, _ in modules(package)
+             for name in tops if name.startswith("lff_") and name != package
+             and name not in ALLOWED[package]}
+    assert not wrong, f"imports against the dependency order: {sorted(wrong)}"
+
+
+@pytest.mark.parametrize("package", sorted(ALLOWED))
+def test_unit_tests_keep_the_dependency_order_too(package):
+    wrong = {f"{path.relative_to(SRC)}: {name}" for path, tops, _ in modules(package, "test")
              for name in tops if name.startswith("lff_") and name != package
              and name not in ALLOWED[package]}
     assert not wrong, f"imports against the dependency order: {sorted(wrong)}"

@@ -23,7 +23,10 @@ JOINTS = ["arm/shoulder", "arm/elbow"]
 FIT = dict(k_min=1, k_max=3, restarts=2, seed=7)
 # first_step "mean": the first answer of a trajectory is deterministic, so the node's numbers
 # can be compared with the library's without reproducing its seed streams.
-PARAMS = dict(first_step="mean", k_min=1, k_max=3, restarts=2, seed=7)
+# The test arm has no model file: its velocity limits are given, high enough that no answer
+# here is bounded (the tests of the limits set their own).
+PARAMS = dict(first_step="mean", k_min=1, k_max=3, restarts=2, seed=7,
+              velocity_limits=[10.0, 10.0])
 
 
 def minimum_jerk(duration, amplitude, rate=500.0, rest=0.2):
@@ -75,8 +78,9 @@ def fit(ros, srv, bags, **kw):
     return ros.call(srv["fit"], FitModel.Request(bag_paths=bags, **{**FIT, **kw}))
 
 
-def query(ros, srv, position, reset=True):
-    return ros.call(srv["query"], QueryVelocity.Request(position=list(position), reset=reset))
+def query(ros, srv, position, previous=()):
+    return ros.call(srv["query"], QueryVelocity.Request(position=list(position),
+                                                        previous=list(previous)))
 
 
 def stream_endpoints(ros):

@@ -460,3 +460,12 @@ def test_bag_play_maps_options_onto_bag_player_parameters(cli):
 def test_bag_play_rejects_a_non_positive_rate(rate):
     result = ros2("bag", "play", "some_bag", "-r", rate)
     assert result.returncode == 2 and "--rate" in result.stderr
+
+
+def test_pkg_prefix_names_the_install_of_a_package():
+    found = ros2("pkg", "prefix", "lff_learner")
+    assert found.returncode == 0
+    assert (Path(found.stdout.strip()) / "share" / "lff_learner" / "config" /
+            "learner.yaml").is_file()
+    missing = ros2("pkg", "prefix", "no_such_package")
+    assert missing.returncode == 1 and "Package not found" in missing.stderr

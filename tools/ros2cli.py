@@ -11,6 +11,7 @@ handling and output shape as Jazzy's:
     ros2 topic echo TOPIC [TYPE] [--once] [--field F] [--qos-reliability R] [--qos-durability D]
     ros2 topic hz TOPIC [--window N]
     ros2 interface show TYPE [--no-comments | --all-comments]
+    ros2 pkg prefix PKG
     ros2 bag info PATH
     ros2 bag play PATH [-r RATE] [-l] [--topics T ...] [--clock]
 
@@ -434,6 +435,18 @@ def cmd_bag_play(args: argparse.Namespace) -> int:
     return exec_run(package, executable, argv)
 
 
+# --- packages -------------------------------------------------------------------------------
+
+def cmd_pkg_prefix(args: argparse.Namespace) -> int | str:
+    from ament_index_python.packages import PackageNotFoundError, get_package_prefix
+
+    try:
+        print(get_package_prefix(args.package_name))
+    except (PackageNotFoundError, ValueError):
+        return "Package not found"
+    return 0
+
+
 # --- command line ---------------------------------------------------------------------------
 
 def positive_float(text: str) -> float:
@@ -527,6 +540,11 @@ def build_parser() -> argparse.ArgumentParser:
     comments.add_argument("--no-comments", action="store_true",
                           help="Show no comments or whitespace")
     show.set_defaults(func=cmd_interface_show)
+
+    pkg = verbs(commands, "pkg", "Various package related sub-commands")
+    prefix = pkg.add_parser("prefix", help="Output the prefix path of a package")
+    prefix.add_argument("package_name", help="The package name")
+    prefix.set_defaults(func=cmd_pkg_prefix)
 
     bag = verbs(commands, "bag", "Various rosbag related sub-commands")
     info = bag.add_parser("info", help="Print information about a bag to the screen")

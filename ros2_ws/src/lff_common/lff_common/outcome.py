@@ -20,7 +20,8 @@ class ExitCode(enum.IntEnum):
     NOT_DONE = 2
     """The job could not be done: invalid parameters, a peer missing or refusing."""
     INTERRUPTED = 130
-    """Stopped by Ctrl-C (SIGINT) or a cancellation."""
+    """A job stopped by Ctrl-C (SIGINT) or cancelled before it was done (a session, a
+    demonstration); a node that serves until it is stopped exits DONE on Ctrl-C."""
 
 
 class SessionStatus(enum.IntEnum):

@@ -1,4 +1,4 @@
-"""Shared demonstration data for the lff_teach unit tests, and a second bag writer
+"""Shared demonstration data for the bag store's tests, and a second bag writer
 (mcap-ros2-support) independent of rosbags."""
 import json
 from pathlib import Path
@@ -8,9 +8,8 @@ import pytest
 from ament_index_python.packages import get_package_share_directory
 from ruamel.yaml import YAML
 
-from lff_common.bags import (DemoInfoData, JointStates, TrialOutcomeData,
-                            float64_multi_array_message, trial_outcome_message)
-from lff_teach.synthetic_skeleton import throw_over_head
+from lff_common.bags import (DemoInfoData, JointStates, SkeletonFrame, TrialOutcomeData,
+                             float64_multi_array_message, trial_outcome_message)
 
 JOINTS = ["wam/base_yaw_joint", "wam/shoulder_pitch_joint", "wam/wrist_pitch_joint"]
 EPOCH = 1_700_000_000.0  # wall-clock stamps: large values exercise the ns conversion
@@ -35,17 +34,27 @@ def info():
 
 @pytest.fixture
 def skeleton_frames():
-    """A synthetic throw on wall-clock stamps, its frame 10 holding a NaN (a lost joint)."""
-    frames = throw_over_head(3, 1, seed=5)
-    shift = EPOCH - frames[0].stamp
-    out = []
-    for k, f in enumerate(frames):
-        positions = f.positions.copy()
+    """An arm swinging for 1 s at 30 fps on wall-clock stamps, its frame 10 holding a NaN (a
+    lost joint) and its frame 20 nobody tracked."""
+    names = ("neck", "right_shoulder", "right_elbow", "right_hand")
+    rng = np.random.default_rng(5)
+    frames = []
+    for k in range(30):
+        angle = 0.1 * k
+        positions = np.array([[0.0, 0.5, 2.5], [0.2, 0.5, 2.5],
+                              [0.2, 0.5 - 0.3 * np.cos(angle), 2.5 - 0.3 * np.sin(angle)],
+                              [0.2, 0.5 - 0.55 * np.cos(angle), 2.5 - 0.55 * np.sin(angle)]])
+        positions += rng.normal(scale=0.005, size=positions.shape)
+        confidence = rng.uniform(0.6, 1.0, size=4)
         if k == 10:
             positions[1] = np.nan
-        out.append(type(f)(stamp=f.stamp + shift, joint_names=f.joint_names,
-                           positions=positions, confidence=f.confidence, frame_id="kinect"))
-    return out
+        if k == 20:
+            frames.append(SkeletonFrame(EPOCH + k / 30.0, (), np.zeros((0, 3)), np.zeros(0),
+                                        frame_id="kinect"))
+            continue
+        frames.append(SkeletonFrame(EPOCH + k / 30.0, names, positions, confidence,
+                                    frame_id="kinect"))
+    return frames
 
 
 @pytest.fixture

@@ -238,7 +238,7 @@ def test_writers_on_several_threads_lose_nothing(tmp_path):
     assert [m.data[0] for _, m in demo.other["/commands"]] == list(range(300))
 
 
-def test_write_demonstration_checks_its_input(tmp_path, joint_states, info):
+def test_write_demo_bag_checks_its_input(tmp_path, joint_states, info):
     other = DemoInfoData(task="flipup", robot="wam", joints=("elsewhere",))
     with pytest.raises(ValueError, match="info.joints elsewhere are not in"):
         write_demo_bag(tmp_path / "d", joint_states, other)

@@ -10,6 +10,7 @@ from typing import Any
 
 from lff_common import interfaces, params
 from lff_learner.dmm import EXPLORATION_NORMS
+from lff_learner.envelope import MARGIN_FRACTION
 from lff_learner.model import METHODS
 from lff_learner.policy import FIRST_STEPS, MULTIWAY, OPTIMIZERS
 from lff_learner.session import LABEL_MODES
@@ -69,6 +70,14 @@ LEARNER = params.ParameterTable(interfaces.LEARNER_NODE, [
                    "is resumed)"),
     params.flag("reward_weighted", False, "fit at start-up weighting each point by its "
                 "demonstration's reward ([GB12] Sect. 4.3)"),
+    params.string("robot", "", "robot whose model file gives the joints' position and velocity "
+                  "limits (wam, ur5, baxter, nao); empty: the first demonstration's "
+                  "DemoInfo.robot"),
+    params.doubles("velocity_limits", "velocity limits of the joints, `joints` order, for a "
+                   "robot without a model here; empty: the robot model's", unit="rad/s"),
+    params.double("region_margin", MARGIN_FRACTION, "how far a state may leave the "
+                  "demonstrated range of a joint before a trial ends (left_region) or a query "
+                  "is refused, as a fraction of that range (at least 0.05 rad)", minimum=0.0),
     params.string("model_dir", "~/.ros/lff_learner/models", "checkpoint directory: every fit "
                   "and update is saved here; the newest is resumed at start-up; empty: no "
                   "checkpoints"),

@@ -36,6 +36,7 @@ class Trajectory:
     failure_mode : the failure kind ("" on success or when unknown); the class of Balanced Mean
     reward : task reward in [0, 1], NaN when unknown
     name : label used in error messages (a bag path, for instance)
+    robot : the robot that made it ("" when unknown)
     """
 
     positions: np.ndarray
@@ -44,6 +45,7 @@ class Trajectory:
     failure_mode: str = ""
     reward: float = math.nan
     name: str = ""
+    robot: str = ""
 
 
 @dataclass(frozen=True)
@@ -62,6 +64,8 @@ class Dataset:
     names : demonstration names, by index
     start_positions : (S, D) each demonstration's first recorded position [rad]
     smoothing, rest_speed : the settings used (trials get the same treatment)
+    region : (D, 2) per joint, the [min, max] of every demonstrated position, rest included [rad]
+    robots : the robot of each demonstration ("" when unknown)
     """
 
     X: np.ndarray
@@ -75,6 +79,8 @@ class Dataset:
     start_positions: np.ndarray
     smoothing: float
     rest_speed: float
+    region: np.ndarray
+    robots: tuple[str, ...]
 
     @property
     def n_dims(self) -> int:
@@ -187,7 +193,7 @@ def build_dataset(demos: Sequence[Trajectory], *, smoothing: float = SMOOTHING,
         if (demo_weights < 0).any() or not demo_weights.sum() > 0:
             raise ValueError("weights must be non-negative and not all zero")
     names = tuple(d.name or f"demonstration {i}" for i, d in enumerate(demos))
-    parts, durations, periods, starts = [], [], [], []
+    parts, durations, periods, starts, lows, highs = [], [], [], [], [], []
     for demo, name in zip(demos, names):
         if not isinstance(demo, Trajectory):
             raise ValueError(f"{name} must be a Trajectory, got {type(demo).__name__}")
@@ -199,7 +205,10 @@ def build_dataset(demos: Sequence[Trajectory], *, smoothing: float = SMOOTHING,
         parts.append(points)
         durations.append(duration)
         periods.append(np.diff(np.asarray(demo.stamps, dtype=float)))
-        starts.append(np.asarray(demo.positions, dtype=float)[0])
+        positions = np.asarray(demo.positions, dtype=float)
+        starts.append(positions[0])
+        lows.append(positions.min(axis=0))
+        highs.append(positions.max(axis=0))
     n_dims = {p.shape[1] // 2 for p in parts}
     if len(n_dims) != 1:
         raise ValueError(f"demonstrations must share one joint count, got {sorted(n_dims)}")
@@ -211,4 +220,6 @@ def build_dataset(demos: Sequence[Trajectory], *, smoothing: float = SMOOTHING,
         rewards=np.array([float(d.reward) for d in demos])[index],
         dt=float(np.median(np.concatenate(periods))), max_duration=max(durations), names=names,
         start_positions=np.vstack(starts), smoothing=float(smoothing),
-        rest_speed=float(rest_speed))
+        rest_speed=float(rest_speed),
+        region=np.stack([np.min(lows, axis=0), np.max(highs, axis=0)], axis=1),
+        robots=tuple(str(d.robot) for d in demos))

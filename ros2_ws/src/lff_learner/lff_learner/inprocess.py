@@ -62,6 +62,8 @@ class InProcessLearner:
                                         source=record.source, **common)
         else:
             answer = self.server.update(bag_path=record.bag_path, **common)
+        if answer.failed:
+            raise SessionError(f"the learner cannot store its model: {answer.message}")
         if not answer.ok:
             raise Unmergeable(answer.message)
         return self.server.summary(answer.message)

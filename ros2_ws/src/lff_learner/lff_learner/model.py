@@ -22,15 +22,17 @@ from typing import Any, Iterable, Sequence
 
 import numpy as np
 
+from lff_common import validation
 from lff_common.atomic import atomic_write
+
 from .dataset import Dataset, trajectory_points
+from .envelope import MARGIN_FRACTION, Envelope, Limits
 from .gmm import GaussianMixture, select_by_bic
 from .policy import (BalancedMeanPolicy, DonutPolicy, MeanPolicy, PolicyOptions, VelocityField,
                      VelocityPolicy)
 from .rollout import DURATION_FACTOR
 from .scaling import Standardizer
 from .update import sample_and_merge
-from lff_common import validation
 
 METHODS = ("dmm", "mean", "balanced")
 #: Each method's covariance floor (``reg_covar``, a fraction of each standardised dimension's
@@ -74,6 +76,10 @@ class LearnedModel:
     seed : the seed of the fit; the model's random streams (trials' first steps, updates'
         draws) derive from it (:func:`lff_learner.session.trial_seed`), so whoever serves the
         model draws the same trials
+    region : (D, 2) the demonstrations' [min, max] position of each joint [rad]
+        (:mod:`lff_learner.envelope`); None for a model made without demonstrations
+    limits : the robot's limits of the joints; None when none are known (the learner node
+        refuses to serve such a model to a robot)
     """
 
     joints: tuple[str, ...]
@@ -92,9 +98,32 @@ class LearnedModel:
     last_update: dict[str, Any] | None = None
     sources: tuple[str, ...] = ()
     seed: int = 0
+    region: np.ndarray | None = None
+    limits: Limits | None = None
 
     def __post_init__(self) -> None:
+        # Every field is checked: a damaged checkpoint must fail to load, not later in a trial.
+        object.__setattr__(self, "joints", validation.names(self.joints, "joints"))
+        n = len(self.joints)
         validation.choice(self.method, "method", METHODS)
+        if not isinstance(self.scaler, Standardizer) or not isinstance(self.options,
+                                                                        PolicyOptions):
+            raise ValueError("scaler must be a Standardizer and options PolicyOptions")
+        for name in ("dt", "max_duration"):
+            validation.positive(getattr(self, name), name)
+        for name in ("smoothing", "rest_speed"):
+            validation.positive(getattr(self, name), name, allow_zero=True)
+        validation.flag(self.reward_weighted, "reward_weighted")
+        validation.count(self.n_updates, "n_updates")
+        validation.count(self.seed, "seed")
+        for label in self.classes:
+            validation.text(label, "each class label")
+        if self.region is not None:
+            object.__setattr__(self, "region",
+                               validation.float_array(self.region, "region", shape=(n, 2)))
+        if self.limits is not None and self.limits.joints != self.joints:
+            raise ValueError(f"limits are for {self.limits.joints}, the model's joints are "
+                             f"{self.joints}")
         expected = 2 if self.method == "balanced" else 1
         if len(self.mixtures) != expected or len(self.classes) != expected:
             raise ValueError(f"method {self.method!r} needs {expected} mixture(s) and class "
@@ -138,6 +167,18 @@ class LearnedModel:
         """BIC of the mixtures on their last fitted data (math.md §1), physical units."""
         return -2.0 * self.log_likelihood + sum(m.n_parameters() * math.log(m.total_weight_)
                                                 for m in self.mixtures)
+
+    def envelope(self, margin_fraction: float = MARGIN_FRACTION) -> Envelope:
+        """Where this model may drive the robot (:mod:`lff_learner.envelope`).
+
+        Raises
+        ------
+        ValueError
+            the model has no demonstrated region
+        """
+        if self.region is None:
+            raise ValueError("this model has no demonstrated region: fit it on demonstrations")
+        return Envelope(self.joints, self.region, self.limits, margin_fraction)
 
     @property
     def max_rollout_duration(self) -> float:
@@ -224,6 +265,11 @@ class LearnedModel:
         """Write the model to one .npz file, atomically (a temporary file then a rename)."""
         path = Path(path)
         arrays = {"scaler_mean": self.scaler.mean_, "scaler_scale": self.scaler.scale_}
+        if self.region is not None:
+            arrays["region"] = self.region
+        if self.limits is not None:
+            arrays.update({"limits_lower": self.limits.lower, "limits_upper": self.limits.upper,
+                           "limits_velocity": self.limits.velocity})
         for i, m in enumerate(self.mixtures):
             arrays.update({f"mixture{i}_weights": m.weights_, f"mixture{i}_means": m.means_,
                            f"mixture{i}_covariances": m.covariances_})
@@ -235,6 +281,7 @@ class LearnedModel:
             "n_updates": self.n_updates,
             "bic_tables": [{str(k): v for k, v in t.items()} for t in self.bic_tables],
             "last_update": self.last_update, "sources": list(self.sources), "seed": self.seed,
+            "robot": None if self.limits is None else self.limits.robot,
             "mixtures": [{**{p: getattr(m, p) for p in _MIXTURE_PARAMS},
                           **{s: _plain(getattr(m, s)) for s in _MIXTURE_STATS}}
                          for m in self.mixtures],
@@ -270,8 +317,12 @@ class LearnedModel:
                                  for t in metadata["bic_tables"]),
                 last_update=metadata["last_update"],
                 sources=tuple(str(s) for s in metadata.get("sources", ())),
-                seed=int(metadata.get("seed", 0)))
-        except (OSError, ValueError, KeyError, TypeError, AttributeError, zipfile.BadZipFile,
+                seed=int(metadata.get("seed", 0)), region=arrays.get("region"),
+                limits=None if metadata.get("robot") is None else Limits(
+                    metadata["robot"], tuple(metadata["joints"]), arrays["limits_lower"],
+                    arrays["limits_upper"], arrays["limits_velocity"]))
+        except (OSError, EOFError, ValueError, KeyError, TypeError, AttributeError,
+                zipfile.BadZipFile,
                 json.JSONDecodeError) as exc:
             raise ValueError(f"{path} is not a readable lff_learner model file: {exc}") from None
 
@@ -296,7 +347,8 @@ def _column_names(joints: Sequence[str]) -> list[str]:
 def fit_model(dataset: Dataset, joints: Sequence[str], method: str = "dmm", *,
               k_range: Iterable[int] = range(1, 9), n_init: int = 5,
               random_state: validation.RandomState = None, reward_weighted: bool = False,
-              reg_covar: float | None = None, **policy_options: Any) -> LearnedModel:
+              reg_covar: float | None = None, limits: Limits | None = None,
+              **policy_options: Any) -> LearnedModel:
     """Fit the model of ``method`` to a dataset: standardise, then select K by BIC.
 
     Parameters
@@ -309,6 +361,7 @@ def fit_model(dataset: Dataset, joints: Sequence[str], method: str = "dmm", *,
         model's ``seed``
     reward_weighted : weight each point by its demonstration's reward ([GB12] Sect. 4.3); every
         demonstration then needs a reward
+    limits : the robot's limits of ``joints`` (None: none known)
     reg_covar : ridge added to every component's covariance, relative to each dimension's
         variance (the data are standardised, so a fraction of 1): the narrowest spread a
         component may claim; kept by the mixtures for their updates. None: the method's
@@ -364,7 +417,7 @@ def fit_model(dataset: Dataset, joints: Sequence[str], method: str = "dmm", *,
                         rest_speed=dataset.rest_speed, reward_weighted=bool(reward_weighted),
                         n_updates=0, bic_tables=tuple(tables), sources=dataset.names,
                         seed=int(random_state) if isinstance(random_state, (int, np.integer))
-                        else 0)
+                        else 0, region=dataset.region, limits=limits)
 
 
 def _balanced_classes(dataset: Dataset) -> tuple[str, str]:

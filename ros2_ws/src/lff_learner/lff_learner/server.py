@@ -15,6 +15,7 @@ and the same updates, continues with the same draws.
 from __future__ import annotations
 
 import math
+import threading
 import time
 from dataclasses import dataclass
 from os import PathLike
@@ -27,10 +28,12 @@ from lff_learner.checkpoints import CheckpointStore
 from lff_learner.config import LEARNER
 from lff_learner.dataset import build_dataset
 from lff_learner.demos import load_trajectories, load_trajectory
+from lff_learner.envelope import Envelope, Limits
 from lff_learner.model import LearnedModel, fit_model
-from lff_learner.policy import PolicyInfo, VelocityPolicy
+from lff_learner.policy import PolicyInfo
 from lff_learner.session import trial_seed
-from lff_learner.stream import StreamSummary, TrialEndRule, TrialStream
+from lff_learner.stream import LEFT_REGION, StreamSummary, TrialEndRule, TrialStream
+from lff_sim_bridge.robot import ROBOT_NAMES
 
 #: The options of the DMM and Balanced Mean policies a learner config carries.
 POLICY_OPTIONS = ("lambda_max", "exploration_norm", "optimizer", "first_step", "multiway",
@@ -79,10 +82,13 @@ class ModelSummary:
 
 @dataclass(frozen=True)
 class Answer:
-    """A request's outcome: ``ok`` and what the server says about it."""
+    """A request's outcome: ``ok``, what the server says about it, and whether a refusal was the
+    server's own failure (``failed``: the checkpoint could not be written) rather than the
+    request's (bad input)."""
 
     ok: bool
     message: str
+    failed: bool = False
 
 
 class ModelServer:
@@ -101,9 +107,10 @@ class ModelServer:
         self.model: LearnedModel | None = None
         self.checkpoint = ""
         self.stream: TrialStream | None = None
+        self.lock = threading.RLock()
+        """Held while the model or the trial changes, and by a node while it streams a
+        command: fits and updates compute outside it, in another thread than the stream."""
         self._trials_on_model = 0
-        self._query_policy: VelocityPolicy | None = None
-        self._query_previous: np.ndarray | None = None
 
     # -- state ---------------------------------------------------------------------------------
 
@@ -143,12 +150,15 @@ class ModelServer:
     # -- fit -----------------------------------------------------------------------------------
 
     def fit(self, bags: Sequence[str | PathLike[str]], method: str, joints: Sequence[str],
-            k_min: int, k_max: int, restarts: int, seed: int,
-            reward_weighted: bool) -> Answer:
+            k_min: int, k_max: int, restarts: int, seed: int, reward_weighted: bool,
+            failure_modes: Sequence[str] | None = None) -> Answer:
         """Fit a model of ``method`` on demonstration bags, select K by BIC, checkpoint it.
 
         Values are checked as the LEARNER table checks its parameters (a bad one is refused
-        with the parameter's name)."""
+        with the parameter's name). ``failure_modes``: one label per bag replacing the bag's
+        (a failure of that mode); None: the bags' own labels. The joints' limits come from
+        the ``velocity_limits`` parameter, else the model of the ``robot`` parameter, else of
+        the robot the demonstrations name; a fit without any is refused."""
         if self.trial_active:
             return Answer(False, "a trial is active: call ~/stop_trial before fitting")
         if not bags:
@@ -160,23 +170,48 @@ class ModelServer:
             return Answer(False, str(exc))
         t0 = time.monotonic()
         try:
-            demos, joints = load_trajectories(bags, list(joints) or None)
+            demos, joints = load_trajectories(bags, list(joints) or None, failure_modes)
             dataset = build_dataset(demos, smoothing=checked.smoothing,
                                     rest_speed=checked.rest_speed)
             model = fit_model(dataset, joints, method, k_range=range(k_min, k_max + 1),
                               n_init=restarts, random_state=seed,
                               reward_weighted=reward_weighted,
                               reg_covar=checked.reg_covar or None,
+                              limits=self._limits(joints, dataset.robots),
                               **{k: getattr(checked, k) for k in POLICY_OPTIONS})
         except (BagError, ValueError) as exc:
             return Answer(False, f"fit failed: {exc}")
-        checkpoint, error = self._commit(model)
+        with self.lock:
+            if self.trial_active:
+                return Answer(False, "a trial started while fitting: the fit is dropped")
+            checkpoint, error = self._commit(model)
         if error:
-            return Answer(False, f"fit done but the checkpoint could not be written: {error}")
+            return Answer(False, f"fit done but the checkpoint could not be written: {error}",
+                          failed=True)
         return Answer(True, f"fitted {method} on {len(demos)} bag(s), {model.n_points} points, "
                             f"joints {', '.join(joints)}: K={model.n_components} by BIC over "
                             f"{k_min}..{k_max} x {restarts} restarts in "
                             f"{time.monotonic() - t0:.2f} s; checkpoint {checkpoint or 'none'}")
+
+    def _limits(self, joints: Sequence[str], robots: Sequence[str]) -> Limits:
+        c = self.config
+        if c.velocity_limits:
+            if len(c.velocity_limits) != len(joints):
+                raise ValueError(f"velocity_limits must hold one limit per joint "
+                                 f"({', '.join(joints)}), got {len(c.velocity_limits)}")
+            return Limits.given(joints, c.velocity_limits)
+        named = sorted({r for r in robots if r})
+        if not c.robot and len(named) > 1:
+            raise ValueError(f"the demonstrations come from several robots ({', '.join(named)}):"
+                             " set the robot parameter")
+        robot = c.robot or (named[0] if named else "")
+        if not robot:
+            raise ValueError("no limits for the joints: the demonstrations name no robot; set "
+                             f"the robot parameter ({', '.join(ROBOT_NAMES)}) or velocity_limits")
+        if robot not in ROBOT_NAMES:
+            raise ValueError(f"robot {robot!r} has no model here ({', '.join(ROBOT_NAMES)}): "
+                             "give its velocity_limits")
+        return Limits.of_robot(robot, joints)
 
     # -- update --------------------------------------------------------------------------------
 
@@ -229,10 +264,14 @@ class ModelServer:
                                    random_state=self._seed("update"), source=source)
         except (BagError, ValueError) as exc:
             return Answer(False, f"update rejected: {exc}")
-        checkpoint, error = self._commit(updated)
+        with self.lock:
+            if self.trial_active or self.model is not model:
+                return Answer(False, "a trial started (or another model came) while updating: "
+                                     "the update is dropped")
+            checkpoint, error = self._commit(updated)
         if error:
             return Answer(False, f"update not applied: the checkpoint could not be written: "
-                                 f"{error}")
+                                 f"{error}", failed=True)
         record = updated.last_update
         rewarded = "" if math.isnan(record["reward"]) else f", reward {record['reward']:.3f}"
         mode = f", {record['failure_mode']}" if record["failure_mode"] else ""
@@ -243,40 +282,67 @@ class ModelServer:
 
     # -- queries -------------------------------------------------------------------------------
 
-    def query(self, position: Sequence[float], reset: bool
+    def query(self, position: Sequence[float], previous: Sequence[float] = ()
               ) -> tuple[Answer, np.ndarray | None, PolicyInfo | None]:
-        """One velocity for one state, warm-started from the previous query's answer unless
-        ``reset``; (answer, velocity, info), velocity and info None when not ok."""
+        """One velocity for one state: (answer, velocity, info), velocity and info None when
+        not ok.
+
+        Stateless: every query gets a fresh policy, warm-started from ``previous`` (the
+        caller's own last answer; empty: the first step of a trajectory, whose first guess is
+        drawn from the model's query stream, the same for every caller). A state outside the
+        envelope is refused; the velocity is bounded by the joints' velocity limits."""
         model = self.model
         if model is None:
             return Answer(False, "no model is fitted: call ~/fit with demonstration bags "
                                  "first"), None, None
+        n = model.n_dims
         state = np.asarray(position, dtype=float)
-        if state.shape != (model.n_dims,):
-            return Answer(False, f"position must hold {model.n_dims} values, one per joint "
-                                 f"({', '.join(model.joints)}), got {len(state)}"), None, None
-        if not np.isfinite(state).all():
-            return Answer(False, f"position must be finite, got {state.tolist()}"), None, None
-        previous = None if reset else self._query_previous
-        velocity, info = self._query_policy.velocity(state, previous)
-        self._query_previous = velocity
-        return Answer(True, ""), velocity, info
+        last = np.asarray(previous, dtype=float)
+        if state.shape != (n,):
+            return Answer(False, f"position must hold {n} values, one per joint "
+                                 f"({', '.join(model.joints)}), got {state.size}"), None, None
+        if last.size not in (0, n):
+            return Answer(False, f"previous must be empty or hold {n} values, got "
+                                 f"{last.size}"), None, None
+        if not (np.isfinite(state).all() and np.isfinite(last).all()):
+            return Answer(False, f"position and previous must be finite, got "
+                                 f"{state.tolist()} and {last.tolist()}"), None, None
+        refused = self._unservable()
+        if refused is not None:
+            return refused, None, None
+        envelope = self._envelope()
+        outside = envelope.outside(state)
+        if outside is not None:
+            return Answer(False, f"{LEFT_REGION}: {outside}"), None, None
+        velocity, info = model.policy(self._seed("query")).velocity(state,
+                                                                     last if last.size else None)
+        if not np.isfinite(velocity).all():
+            return Answer(False, f"the policy gave a non-finite velocity at {state.tolist()}"), \
+                None, None
+        return Answer(True, ""), envelope.bound(velocity)[0], info
 
     # -- trials --------------------------------------------------------------------------------
 
     def start_trial(self, on_skip: Callable[[Callable[[], str]], None] | None = None
                     ) -> Answer:
         """Open the trial's stream (``stream`` false: a trial without commands)."""
+        with self.lock:
+            return self._start_trial(on_skip)
+
+    def _start_trial(self, on_skip: Callable[[Callable[[], str]], None] | None) -> Answer:
         model, c = self.model, self.config
         if model is None:
             return Answer(False, "no model is fitted: call ~/fit first")
         if self.trial_active:
             return Answer(False, "a trial is already active")
+        refused = self._unservable()
+        if refused is not None:
+            return refused
         policy = model.policy(self._seed("trial"))
         self._trials_on_model += 1
         rule = TrialEndRule(max_duration=model.max_rollout_duration, min_speed=c.min_speed,
                             settle_time=c.settle_time) if c.auto_stop else None
-        self.stream = TrialStream(policy, model.joints, rule, on_skip)
+        self.stream = TrialStream(policy, model.joints, rule, on_skip, self._envelope())
         if not c.stream:
             return Answer(True, "trial started (stream is false: no commands)")
         return Answer(True, f"trial started: streaming {model.method} velocities for "
@@ -285,17 +351,29 @@ class ModelServer:
     def stop_trial(self, reason: str = "stopped by ~/stop_trial"
                    ) -> tuple[Answer, StreamSummary | None]:
         """Close the trial's stream; its summary (the end rule's reason if it had ended)."""
-        stream = self.stream
-        if stream is None:
-            return Answer(False, "no trial is active"), None
-        self.stream = None
-        summary = stream.stop(reason)
+        with self.lock:
+            stream = self.stream
+            if stream is None:
+                return Answer(False, "no trial is active"), None
+            self.stream = None
+            summary = stream.stop(reason)
         return Answer(True, f"trial stopped after {summary.commands} commands over "
                             f"{summary.duration:.3f} s ({summary.stop_reason}); mean "
                             f"exploration {summary.mean_exploration:.3f}, peak speed "
                             f"{summary.peak_speed:.3f} rad/s"), summary
 
     # -- helpers -------------------------------------------------------------------------------
+
+    def _unservable(self) -> Answer | None:
+        """Why the model cannot drive the robot, or None (a model saved without limits or a
+        demonstrated region, by an older version)."""
+        if self.model.limits is None or self.model.region is None:
+            return Answer(False, "the model has no limits or demonstrated region for its "
+                                 "joints: fit it again")
+        return None
+
+    def _envelope(self) -> Envelope:
+        return self.model.envelope(self.config.region_margin)
 
     def _seed(self, purpose: str) -> int:
         model = self.model
@@ -306,8 +384,6 @@ class ModelServer:
         self.model = model
         self.checkpoint = checkpoint
         self._trials_on_model = 0
-        self._query_policy = model.policy(self._seed("query"))
-        self._query_previous = None
 
     def _commit(self, model: LearnedModel) -> tuple[str, OSError | None]:
         """Checkpoint ``model`` (when checkpointing) and serve it; on a failed write keep the

@@ -62,9 +62,9 @@ PURPOSES = {"query": 1, "update": 2, "trial": 3}
 
 
 def trial_seed(seed: int, purpose: str, n_updates: int, trials_on_model: int = 0) -> int:
-    """The seed of one of the learner's random streams: one per (session seed, purpose,
-    model version, trial started on that version). The learner node and the in-process
-    session benchmark both draw from these, so their sessions are the same."""
+    """The seed of one of the learner's random streams: one per (the model's fit seed,
+    purpose, model version, trial started on that version). The learner node and the
+    in-process sessions both draw from these, so their sessions are the same."""
     sequence = np.random.SeedSequence([seed, PURPOSES[purpose], n_updates, trials_on_model])
     return int(sequence.generate_state(1)[0])
 

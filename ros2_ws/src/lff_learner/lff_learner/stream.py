@@ -14,6 +14,7 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
+from lff_learner.envelope import Envelope
 from lff_learner.policy import PolicyInfo, VelocityPolicy
 
 @dataclass(frozen=True)
@@ -86,13 +87,19 @@ class StreamSummary:
 
     Attributes
     ----------
-    commands : velocity commands sent (one per new joint state)
+    commands : velocity commands computed (one per new joint state)
     skipped_states : joint states that got no command (a joint missing, non-finite positions)
     duration : span of the states answered [s] (their stamps)
     mean_exploration, max_exploration : exploration eps over the commands
     mean_iterations : optimiser iterations per command
     peak_speed : largest commanded speed (norm) [rad/s]
     stop_reason : why the stream ended
+    peak_limit_fraction : largest |v_i| / velocity limit_i the policy asked for (the commands
+        sent never exceed 1: larger ones were scaled down); 0 without limits
+    bounded_commands : commands scaled down to the velocity limits
+    max_excursion : farthest a state answered was outside the demonstrated region [rad]
+    resent_commands : commands sent again for a state published again (a lockstep sim that
+        had not heard the first)
     """
 
     commands: int
@@ -103,6 +110,14 @@ class StreamSummary:
     mean_iterations: float
     peak_speed: float
     stop_reason: str
+    peak_limit_fraction: float = 0.0
+    bounded_commands: int = 0
+    max_excursion: float = 0.0
+    resent_commands: int = 0
+
+
+LEFT_REGION = "left_region"
+"""The stop reason of a trial whose state left the envelope (it starts the reason's text)."""
 
 
 class TrialStream:
@@ -115,23 +130,36 @@ class TrialStream:
     end_rule : when the stream ends by itself; None: only :meth:`stop` ends it
     on_skip : called for each joint state that gets no command, with a function that describes
         it (the node logs it, throttled: the description is only made when logged)
+    envelope : where the model may act (:mod:`lff_learner.envelope`): a state outside ends the
+        stream (:data:`LEFT_REGION`), commands are scaled to the velocity limits; None: no
+        bounds (a library rollout)
+
+    Notes
+    -----
+    A state whose stamp equals the last one answered is a lockstep sim publishing its state
+    again because it did not hear the command: it gets the same command again. A stamp that goes
+    back in time (a restarted sim or robot driver) ends the stream: its trial is not this one.
     """
 
     def __init__(self, policy: VelocityPolicy, joints: Sequence[str],
                  end_rule: TrialEndRule | None = None,
-                 on_skip: Callable[[Callable[[], str]], None] | None = None) -> None:
+                 on_skip: Callable[[Callable[[], str]], None] | None = None,
+                 envelope: Envelope | None = None) -> None:
         self.policy = policy
         self.joints = tuple(joints)
+        self.envelope = envelope
         self.ended: str | None = None
         self.summary: StreamSummary | None = None
         self._detector = TrialEndDetector(end_rule) if end_rule is not None else None
         self._on_skip = on_skip
         self._index_cache: dict[tuple[str, ...], np.ndarray | None] = {}
         self._previous: np.ndarray | None = None
+        self._command: np.ndarray | None = None
         self._last_stamp: int | None = None
-        self._commands = self._skipped = 0
+        self._commands = self._skipped = self._bounded = self._resent = 0
         self._first = self._last = None
         self._eps_sum = self._eps_max = self._iter_sum = self._peak = 0.0
+        self._fraction = self._excursion = 0.0
 
     def command(self, names: Sequence[str], positions: Any, stamp_ns: int) -> np.ndarray | None:
         """The velocity command [rad/s] (D,) for one joint state, or None when it gets none.
@@ -140,11 +168,11 @@ class TrialStream:
         ----------
         names : the state's joint names
         positions : its positions, one per name (a sequence or buffer of float64)
-        stamp_ns : its stamp [ns]; a state with the stamp of the last one answered is a
-            re-publication and gets no command (stamp 0 is always answered)
+        stamp_ns : its stamp [ns]; stamp 0 (a publisher without stamps) is always answered
 
-        Returns None after the end rule fired (``ended`` says why), for a re-published state,
-        and for a state lacking a joint or holding non-finite positions (counted as skipped).
+        Returns None once the stream has ended (``ended`` says why: the end rule, a state
+        outside the envelope, a non-finite velocity, a clock going back), and for a state
+        lacking a joint or holding non-finite positions (counted as skipped).
         """
         if self.ended is not None:
             return None
@@ -153,22 +181,45 @@ class TrialStream:
             self._skip(lambda: "without " + (", ".join(j for j in self.joints if j not in names)
                                              or "a position per name"))
             return None
-        if stamp_ns == self._last_stamp and stamp_ns != 0:
-            return None
-        self._last_stamp = stamp_ns
+        if stamp_ns and self._last_stamp:
+            if stamp_ns == self._last_stamp:
+                self._resent += 1
+                return self._command
+            if stamp_ns < self._last_stamp:
+                self.stop(f"the states' clock went back from {self._last_stamp} to {stamp_ns} "
+                          "ns: the sim or robot restarted, this is not the trial's state")
+                return None
         state = np.asarray(positions, dtype=float)[index]
         if not np.isfinite(state).all():
             self._skip(lambda: f"with non-finite positions {state.tolist()}")
             return None
+        self._last_stamp = stamp_ns
+        envelope = self.envelope
+        if envelope is not None:
+            self._excursion = max(self._excursion, envelope.excursion(state))
+            outside = envelope.outside(state)
+            if outside is not None:
+                self.stop(f"{LEFT_REGION}: {outside}")
+                return None
         velocity, info = self.policy.velocity(state, self._previous)
         self._previous = velocity
-        speed = math.sqrt(float(velocity @ velocity))
+        if not np.isfinite(velocity).all():
+            self.stop(f"the policy gave a non-finite velocity {velocity.tolist()} at "
+                      f"{state.tolist()}")
+            return None
+        command = velocity
+        if envelope is not None:
+            command, fraction = envelope.bound(velocity)
+            self._fraction = max(self._fraction, fraction)
+            self._bounded += command is not velocity
+        self._command = command
+        speed = math.sqrt(float(command @ command))
         self._add(stamp_ns, speed, info)
         if self._detector is not None:
             reason = self._detector.update(stamp_ns, speed)
             if reason is not None:
                 self.stop(reason)
-        return velocity
+        return command
 
     def stop(self, reason: str) -> StreamSummary:
         """End the stream (if it has not ended) and return its summary."""
@@ -179,7 +230,9 @@ class TrialStream:
                 commands=self._commands, skipped_states=self._skipped,
                 duration=1e-9 * (self._last - self._first) if self._first is not None else 0.0,
                 mean_exploration=self._eps_sum / n, max_exploration=self._eps_max,
-                mean_iterations=self._iter_sum / n, peak_speed=self._peak, stop_reason=reason)
+                mean_iterations=self._iter_sum / n, peak_speed=self._peak, stop_reason=reason,
+                peak_limit_fraction=self._fraction, bounded_commands=self._bounded,
+                max_excursion=self._excursion, resent_commands=self._resent)
         return self.summary
 
     @property

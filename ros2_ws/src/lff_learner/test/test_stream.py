@@ -1,7 +1,9 @@
 """One trial's stream (ROS-free): the end rule in the states' time, skipped and re-published
 states, and the summary the learner node publishes."""
 import numpy as np
+import pytest
 
+from lff_learner.envelope import Envelope, Limits
 from lff_learner.policy import PolicyInfo
 from lff_learner.stream import TrialEndDetector, TrialEndRule, TrialStream
 
@@ -40,16 +42,19 @@ class ConstantPolicy:
         return self.v.copy(), PolicyInfo(self.v, 0.5, 3)
 
 
-def test_stream_maps_joints_by_name_and_answers_each_stamp_once():
+def test_stream_maps_joints_by_name_and_computes_each_stamp_once():
     policy = ConstantPolicy([0.2, -0.1])
     stream = TrialStream(policy, JOINTS)
     # the state's joints come in another order and with an extra joint
     v = stream.command(["c", "b", "a"], [9.0, 2.0, 1.0], 2_000_000)
     assert np.allclose(v, [0.2, -0.1]) and np.allclose(policy.states[-1], [1.0, 2.0])
-    assert stream.command(["c", "b", "a"], [9.0, 2.0, 1.0], 2_000_000) is None  # re-published
+    # published again (a lockstep sim that did not hear the command): the same command again
+    again = stream.command(["c", "b", "a"], [9.0, 2.0, 1.0], 2_000_000)
+    assert again is v and len(policy.states) == 1
     assert stream.command(["c", "b", "a"], [9.0, 2.5, 1.5], 4_000_000) is not None
     summary = stream.stop("stopped")
     assert (summary.commands, summary.skipped_states, summary.stop_reason) == (2, 0, "stopped")
+    assert summary.resent_commands == 1
     assert summary.duration == 0.002 and summary.mean_iterations == 3
     assert np.isclose(summary.peak_speed, np.hypot(0.2, 0.1))
 
@@ -74,3 +79,50 @@ def test_the_end_rule_ends_the_stream_at_the_same_step_whatever_the_clock_offset
             step += 1
         ends.append((step, stream.ended))
     assert ends[0] == ends[1] and ends[0][0] == 50 and "0.10 s passed" in ends[0][1]
+
+
+def test_a_clock_going_back_ends_the_stream():
+    stream = TrialStream(ConstantPolicy([0.1, 0.1]), JOINTS)
+    assert stream.command(JOINTS, [0.0, 0.0], 10_000_000) is not None
+    assert stream.command(JOINTS, [0.0, 0.0], 2_000_000) is None
+    assert "clock went back" in stream.ended
+    assert stream.command(JOINTS, [0.0, 0.0], 12_000_000) is None  # and stays ended
+
+
+def envelope(velocity=(1.0, 2.0)):
+    limits = Limits("robot", JOINTS, np.array([-3.0, -3.0]), np.array([3.0, 3.0]),
+                    np.array(velocity))
+    return Envelope(JOINTS, np.array([[0.0, 1.0], [-0.5, 0.5]]), limits, margin_fraction=0.5)
+
+
+def test_commands_never_exceed_the_velocity_limits_and_keep_their_direction():
+    stream = TrialStream(ConstantPolicy([3.0, 2.0]), JOINTS, envelope=envelope())
+    v = stream.command(JOINTS, [0.5, 0.0], 2_000_000)
+    np.testing.assert_allclose(v, [1.0, 2.0 / 3.0])  # 3 rad/s against a 1 rad/s limit
+    summary = stream.stop("done")
+    assert summary.peak_limit_fraction == 3.0 and summary.bounded_commands == 1
+
+
+@pytest.mark.parametrize("position", [[1.6, 0.0], [0.5, -1.01], [1e200, 0.0], [-1e308, 0.0]])
+def test_a_state_far_from_the_demonstrations_ends_the_trial_before_the_policy_sees_it(position):
+    policy = ConstantPolicy([0.1, 0.1])
+    stream = TrialStream(policy, JOINTS, envelope=envelope())
+    assert stream.command(JOINTS, [0.5, 0.0], 2_000_000) is not None
+    assert stream.command(JOINTS, position, 4_000_000) is None
+    assert stream.ended.startswith("left_region: ") and len(policy.states) == 1
+    assert stream.summary.max_excursion > 0.0
+
+
+def test_a_non_finite_velocity_ends_the_trial():
+    stream = TrialStream(ConstantPolicy([np.nan, 0.0]), JOINTS, envelope=envelope())
+    assert stream.command(JOINTS, [0.5, 0.0], 2_000_000) is None
+    assert "non-finite velocity" in stream.ended
+
+
+def test_the_margin_is_a_fraction_of_the_demonstrated_range_and_the_joint_limits_bound_it():
+    e = envelope()
+    np.testing.assert_allclose(e.low, [-0.5, -1.0])
+    np.testing.assert_allclose(e.high, [1.5, 1.0])
+    narrow = Envelope(JOINTS, np.array([[0.0, 0.0], [2.9, 2.95]]), e.limits, 0.5)
+    np.testing.assert_allclose(narrow.low, [-0.05, 2.85])   # at least 0.05 rad
+    np.testing.assert_allclose(narrow.high, [0.05, 3.0])    # never past the joint limit

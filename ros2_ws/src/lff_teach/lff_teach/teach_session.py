@@ -38,10 +38,10 @@ from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from lff_common import validation
 from lff_common.bags import (DEMO_INFO_TOPIC, DEMO_INFO_TYPE, JOINT_STATE_TYPE,
                             JOINT_STATES_TOPIC, PARTIAL_SUFFIX, QOS_LATCHED, SKELETON_TOPIC,
                             SKELETON_TYPE, BagError, BagRecorder, DemoInfoData,
@@ -53,7 +53,6 @@ from lff_teach.refinement import THROW_JOINT, RefinementError, ThrowRefinement, 
 from lff_teach.skeleton import ArmAngles, track_right_arm
 from lff_common.bags.typestore import typestore
 
-MODES = ("kinesthetic", "skeleton")
 #: The robot each mode records when the ``robot`` parameter is empty.
 DEFAULT_ROBOTS = {"kinesthetic": "wam", "skeleton": "nao"}
 #: StartDemo.label values; empty: label later with ~/label.
@@ -87,47 +86,6 @@ class Reply:
     bag_path: str = ""
     duration: float = 0.0
     samples: int = 0
-
-
-@dataclass(frozen=True)
-class TeachConfig:
-    """The teach node's settings (its parameters).
-
-    Parameters
-    ----------
-    mode : ``"kinesthetic"`` or ``"skeleton"``
-    output_dir : directory receiving the bags (created when missing)
-    joints : kinesthetic: the joints demonstrated, in the learner's order; empty: every joint of
-        the first /joint_states message. Skeleton mode always records RShoulderPitch.
-    task, demonstrator : defaults for StartDemo's empty fields
-    robot : DemoInfo.robot; empty: :data:`DEFAULT_ROBOTS` of the mode
-    refinement : the throw refinement of skeleton mode
-    state_topic : where /joint_states comes from (named in messages only)
-    """
-
-    mode: str
-    output_dir: Path
-    joints: tuple[str, ...] = ()
-    task: str = ""
-    robot: str = ""
-    demonstrator: str = ""
-    refinement: ThrowRefinement = ThrowRefinement()
-    state_topic: str = JOINT_STATES_TOPIC
-
-    def __post_init__(self) -> None:
-        validation.choice(self.mode, "mode", MODES)
-        object.__setattr__(self, "output_dir", Path(self.output_dir))
-        joints = tuple(self.joints)
-        if joints:
-            validation.names(joints, "joints")
-        object.__setattr__(self, "joints", joints)
-        for name in ("task", "robot", "demonstrator", "state_topic"):
-            validation.text(getattr(self, name), name)
-        if not self.robot:
-            object.__setattr__(self, "robot", DEFAULT_ROBOTS[self.mode])
-        if not isinstance(self.refinement, ThrowRefinement):
-            raise ValueError(f"refinement must be a ThrowRefinement, got "
-                             f"{type(self.refinement).__name__}")
 
 
 @dataclass(frozen=True)
@@ -213,7 +171,9 @@ class TeachSession:
 
     Parameters
     ----------
-    config : the node's settings
+    config : the teach node's parameters (a config of :data:`lff_teach.config.TEACH`): mode,
+        output_dir, joints, task, robot (empty: :data:`DEFAULT_ROBOTS` of the mode),
+        demonstrator, state_topic and the throw refinement's
     log_error : called with a one-line message when a take goes wrong while recording (a write
         error, a /joint_states message without the chosen joints)
 
@@ -223,11 +183,16 @@ class TeachSession:
     bag outside the lock, so a relabel from another thread does not hold up recording.
     """
 
-    def __init__(self, config: TeachConfig,
+    def __init__(self, config: Any,
                  log_error: Callable[[str], None] = lambda message: None) -> None:
-        if not isinstance(config, TeachConfig):
-            raise ValueError(f"config must be a TeachConfig, got {type(config).__name__}")
         self.config = config
+        self.output_dir = Path(config.output_dir)
+        self.robot = config.robot or DEFAULT_ROBOTS[config.mode]
+        self.refinement = ThrowRefinement(
+            start_angle=config.start_angle, end_angle=config.end_angle,
+            target=(config.target_min, config.target_max), rate=config.resample_rate,
+            max_gap=config.max_gap, min_samples=config.min_samples,
+            min_confidence=config.min_confidence)
         self._log_error = log_error
         self._lock = threading.Lock()
         self._take: _Take | None = None
@@ -271,14 +236,14 @@ class TeachSession:
                 return Reply(False, f"failure_mode {failure_mode!r} needs label 'failure', got "
                                     f"{label or 'no label'!r}")
             try:
-                path = new_bag_path(self.config.output_dir, task,
+                path = new_bag_path(self.output_dir, task,
                                     time.time() if wall_time is None else wall_time)
                 recorder = BagRecorder(path)
                 self._add_topics(recorder)
             except BagError as exc:
                 return Reply(False, f"cannot record: {exc}")
             except OSError as exc:  # e.g. a directory on the way that cannot be searched
-                return Reply(False, f"cannot record into {self.config.output_dir}: {exc}")
+                return Reply(False, f"cannot record into {self.output_dir}: {exc}")
             self._take = _Take(recorder=recorder, task=task, demonstrator=demonstrator,
                                label=label, failure_mode=failure_mode, note=note,
                                joints=(THROW_JOINT,) if self.config.mode == "skeleton" else ())
@@ -317,7 +282,7 @@ class TeachSession:
         mapped = None
         track = None
         if frame is not None:
-            track = track_right_arm([frame], min_confidence=self.config.refinement.min_confidence)
+            track = track_right_arm([frame], min_confidence=self.refinement.min_confidence)
             if track.n_kept:
                 mapped = MappedFrame(frame.stamp, nao_arm_angles(track.angles)[0])
         with self._lock:
@@ -455,7 +420,7 @@ class TeachSession:
 
     def _info(self, take: _Take, now_ns: int, note: str) -> DemoInfoData:
         labelled = bool(take.label)
-        return DemoInfoData(task=take.task, robot=self.config.robot, joints=take.joints,
+        return DemoInfoData(task=take.task, robot=self.robot, joints=take.joints,
                             labelled=labelled, success=take.label == "success",
                             failure_mode=take.failure_mode, demonstrator=take.demonstrator,
                             kind=self.config.mode, note=note, stamp=now_ns / NANOSECONDS)
@@ -480,7 +445,7 @@ class TeachSession:
         frames = dropped_summary(take.frames, take.dropped)
         try:
             stamps, pitch = refine_throw(np.array(take.stamps), np.array(take.elbow_roll),
-                                         self.config.refinement)
+                                         self.refinement)
         except RefinementError as exc:
             rejection = f"throw rejected by the refinement: {exc.reason}; {frames}"
             path, info = self._close(take, now_ns, _join(take.note, rejection))

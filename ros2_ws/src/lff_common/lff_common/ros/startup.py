@@ -48,7 +48,7 @@ def spin_in_thread(executor: Executor, name: str = "spin") -> threading.Thread:
 
 
 def run_node(name: str, make_node: Callable[[], _N], args: list[str] | None = None, *,
-             executor: Executor | None = None,
+             spinner: Callable[[_N], None] | None = None,
              on_exit: Callable[[_N], None] | None = None) -> ExitCode:
     """Make the node and spin it until Ctrl-C or shutdown.
 
@@ -57,25 +57,31 @@ def run_node(name: str, make_node: Callable[[], _N], args: list[str] | None = No
     name : the node's name (for the start-up error)
     make_node : builds the node (after ``rclpy.init``)
     args : command line (None: sys.argv)
-    executor : spins the node (default: a single-threaded one, which keeps a 500 Hz topic's
-        latency lowest)
+    spinner : spins the node until shutdown (default: one single-threaded executor, which keeps
+        a 500 Hz topic's latency lowest)
     on_exit : called with the node before it is destroyed (close files, stop threads)
     """
     rclpy.init(args=args)
     node = start_node(name, make_node)
     if node is None:
         return ExitCode.NOT_DONE
-    executor = executor or SingleThreadedExecutor()
+    try:
+        (spinner or _spin_alone)(node)
+    finally:
+        if on_exit is not None:
+            on_exit(node)
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return ExitCode.DONE
+
+
+def _spin_alone(node: Node) -> None:
+    executor = SingleThreadedExecutor()
     executor.add_node(node)
     try:
         spin(executor)
     finally:
-        if on_exit is not None:
-            on_exit(node)
         executor.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return ExitCode.DONE
 
 
 def run_once(name: str, make_node: Callable[[], _N], job: Callable[[_N], bool],

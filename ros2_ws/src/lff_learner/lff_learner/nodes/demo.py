@@ -30,7 +30,7 @@ from lff_common.processes import ProcessGroup, ros2_run
 from lff_common.ros.goals import GoalSender
 from lff_common.ros.startup import spin_in_thread
 from lff_learner.model import METHODS
-from lff_learner.ros.labels import Labeller, prompt_label
+from lff_learner.ros.labels import LabelClient, prompt_label
 from lff_learner.session import LABEL_MODES, SessionDirectory
 
 
@@ -76,7 +76,7 @@ def main(args: list[str] | None = None) -> None:
     executor.add_node(node)
     spin_in_thread(executor)
     sender = GoalSender(node, executor, RunSession, "/trial_manager/run_session")
-    labeller = Labeller(node) if opts.labels == "human" else None
+    labeller = LabelClient(node) if opts.labels == "human" else None
     status = ExitCode.NOT_DONE
     with ProcessGroup(log_dir=session_dir / "logs") as group:
         try:
@@ -99,7 +99,7 @@ def main(args: list[str] | None = None) -> None:
     sys.exit(status)
 
 
-def run_session(opts: argparse.Namespace, sender: GoalSender, labeller: Labeller | None,
+def run_session(opts: argparse.Namespace, sender: GoalSender, labeller: LabelClient | None,
                 group: ProcessGroup, session: SessionDirectory) -> int:
     deadline = time.monotonic() + 120
     while not sender.wait_for_server(timeout_sec=0.5):
@@ -124,8 +124,8 @@ def run_session(opts: argparse.Namespace, sender: GoalSender, labeller: Labeller
         verdict = "SUCCESS" if fb.success else f"failure ({fb.failure_mode or '?'})"
         reward = "   -  " if math.isnan(fb.reward) else f"{fb.reward:.3f}"
         line = (f"trial {fb.trial_id:2d}  {verdict:<22} reward {reward}  exploration "
-                f"{fb.exploration:.2f}  {fb.duration:5.2f} s sim  "
-                f"{time.monotonic() - t0:6.1f} s elapsed")
+                f"{fb.exploration:.2f}  peak {fb.peak_limit_fraction:4.0%} of limit  "
+                f"{fb.duration:5.2f} s sim  {time.monotonic() - t0:6.1f} s elapsed")
         lines.append(line)
         print(line, flush=True)
 
@@ -133,7 +133,8 @@ def run_session(opts: argparse.Namespace, sender: GoalSender, labeller: Labeller
     if handle is None or not handle.accepted:
         print("the trial manager refused the session", file=sys.stderr)
         return ExitCode.NOT_DONE
-    print(f"{'trial':>7} {'outcome':<24}{'reward':<13}{'exploration':<17}time", flush=True)
+    print(f"{'trial':>7} {'outcome':<24}{'reward':<13}{'exploration':<17}"
+          f"{'command peak':<23}time", flush=True)
     result_future = sender.get_result_async(handle)
     try:
         while not result_future.done():

@@ -20,7 +20,7 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from lff_common.outcome import ExitCode
 from lff_common.ros.calls import PeerError
 from lff_common.ros.startup import spin_in_thread
-from lff_learner.ros.labels import GRADES, Labeller, prompt_label
+from lff_learner.ros.labels import GRADES, LabelClient, prompt_label
 from lff_msgs.srv import LabelTrial
 
 
@@ -37,7 +37,7 @@ def main(args: list[str] | None = None) -> None:
     opts = ap.parse_args(argv)
     rclpy.init(args=args)
     node = rclpy.create_node("label")
-    labeller = Labeller(node, opts.manager)
+    labeller = LabelClient(node, opts.manager)
     executor = SingleThreadedExecutor()
     executor.add_node(node)
     spin_in_thread(executor)

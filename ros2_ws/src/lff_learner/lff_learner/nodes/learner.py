@@ -14,8 +14,15 @@
 - ``~/status`` (lff_msgs/ModelStatus, reliable, transient local): after every change.
 
 What the learner does is :class:`lff_learner.server.ModelServer`'s; this file translates
-messages. One single-threaded executor serves everything: rclpy's multi-threaded executor adds
-milliseconds per callback, too slow for a 500 Hz stream.
+messages.
+
+Threads: the 500 Hz stream has a node and a single-threaded executor of its own (``_learner_
+stream``, hidden by its underscore; rclpy's multi-threaded executor adds milliseconds per
+callback), in the main thread. The services run on the ``learner`` node in two other threads,
+fits and updates in one (they take up to seconds) and everything else in the other, so neither
+a fit nor a query ever waits for the other or holds up the stream; the Python interpreter hands
+its lock between threads every 0.5 ms (instead of 5 ms) so that a fit computing beside the
+stream delays a command by at most that.
 """
 from __future__ import annotations
 
@@ -24,6 +31,8 @@ import time
 from array import array
 from typing import Callable
 
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
@@ -32,7 +41,7 @@ from std_srvs.srv import Trigger
 from lff_common import interfaces
 from lff_common.ros.parameters import declare_parameters
 from lff_common.ros.qos import profile
-from lff_common.ros.startup import run_node
+from lff_common.ros.startup import run_node, spin, spin_in_thread
 from lff_learner.config import LEARNER
 from lff_learner.server import Answer, ModelServer, ModelSummary
 from lff_learner.stream import StreamSummary
@@ -40,6 +49,9 @@ from lff_msgs.msg import ModelStatus, TrialSummary
 from lff_msgs.srv import FitModel, QueryVelocity, UpdateModel
 
 _SKIP_LOG_PERIOD = 2.0  # [s] between warnings about joint states that get no command
+SWITCH_INTERVAL = 5e-4
+"""How often the interpreter hands its lock to another thread [s] (Python's default is 5 ms, a
+quarter of a 500 Hz control period)."""
 
 
 class LearnerNode(Node):
@@ -53,15 +65,21 @@ class LearnerNode(Node):
                                                  profile(interfaces.STATUS_QOS))
         self._summary_pub = self.create_publisher(TrialSummary, "~/trial_summary",
                                                   profile(interfaces.STATUS_QOS))
-        self._command_pub = self.create_publisher(Float64MultiArray, config.command_topic,
-                                                  profile(interfaces.SENSOR_DATA))
-        self.create_subscription(JointState, config.state_topic, self._on_state,
-                                 profile(interfaces.SENSOR_DATA))
-        self.create_service(FitModel, "~/fit", self._on_fit)
-        self.create_service(QueryVelocity, "~/query_velocity", self._on_query)
-        self.create_service(Trigger, "~/start_trial", self._on_start_trial)
-        self.create_service(Trigger, "~/stop_trial", self._on_stop_trial)
-        self.create_service(UpdateModel, "~/update", self._on_update)
+        self.stream_node = Node(f"_{LEARNER.node}_stream", namespace=self.get_namespace(),
+                                start_parameter_services=False)
+        self._command_pub = self.stream_node.create_publisher(
+            Float64MultiArray, config.command_topic, profile(interfaces.SENSOR_DATA))
+        self.stream_node.create_subscription(JointState, config.state_topic, self._on_state,
+                                             profile(interfaces.SENSOR_DATA))
+        models, serving = MutuallyExclusiveCallbackGroup(), MutuallyExclusiveCallbackGroup()
+        self.create_service(FitModel, "~/fit", self._on_fit, callback_group=models)
+        self.create_service(UpdateModel, "~/update", self._on_update, callback_group=models)
+        self.create_service(QueryVelocity, "~/query_velocity", self._on_query,
+                            callback_group=serving)
+        self.create_service(Trigger, "~/start_trial", self._on_start_trial,
+                            callback_group=serving)
+        self.create_service(Trigger, "~/stop_trial", self._on_stop_trial,
+                            callback_group=serving)
         answer = self.server.start_up()
         self._log(answer)
         self._publish_status(answer.message)
@@ -95,6 +113,8 @@ class LearnerNode(Node):
         """Log, publish the status of a changed model, and fill ok/message/status."""
         self._log(answer)
         response.ok, response.message = answer.ok, answer.message
+        response.result = (response.RESULT_DONE if answer.ok else response.RESULT_FAILED
+                           if answer.failed else response.RESULT_REFUSED)
         response.status = self._publish_status(answer.message) if answer.ok \
             else self._status(answer.message)
         return response
@@ -108,7 +128,7 @@ class LearnerNode(Node):
             list(request.bag_paths), request.method or c.method,
             list(request.joints) or list(c.joints), request.k_min or c.k_min,
             request.k_max or c.k_max, request.restarts or c.restarts, request.seed,
-            request.reward_weighted)
+            request.reward_weighted, list(request.failure_modes) or None)
         return self._respond(answer, response)
 
     def _on_update(self, request: UpdateModel.Request, response: UpdateModel.Response
@@ -121,7 +141,7 @@ class LearnerNode(Node):
 
     def _on_query(self, request: QueryVelocity.Request,
                   response: QueryVelocity.Response) -> QueryVelocity.Response:
-        answer, velocity, info = self.server.query(request.position, request.reset)
+        answer, velocity, info = self.server.query(request.position, request.previous)
         response.ok, response.message = answer.ok, answer.message
         if answer.ok:
             response.velocity = velocity.tolist()
@@ -139,11 +159,12 @@ class LearnerNode(Node):
 
     def _on_stop_trial(self, request: Trigger.Request, response: Trigger.Response
                        ) -> Trigger.Response:
-        stream = self.server.stream
-        running = stream is not None and stream.ended is None
-        answer, summary = self.server.stop_trial()
-        if running:  # the end rule has not ended it: end it here
-            self._end_stream(summary)
+        with self.server.lock:  # no command of the stream may follow its zero command
+            stream = self.server.stream
+            running = stream is not None and stream.ended is None
+            answer, summary = self.server.stop_trial()
+            if running:  # the end rule has not ended it: end it here
+                self._end_stream(summary)
         response.success, response.message = answer.ok, answer.message
         self.get_logger().info(answer.message)
         return response
@@ -151,21 +172,24 @@ class LearnerNode(Node):
     # -- the 500 Hz path -----------------------------------------------------------------------
 
     def _on_state(self, msg: JointState) -> None:
-        stream = self.server.stream
-        if stream is None or stream.ended is not None or not self.server.config.stream:
-            return
-        stamp = msg.header.stamp
-        velocity = stream.command(msg.name, msg.position, stamp.sec * 1_000_000_000
-                                  + stamp.nanosec)
-        if velocity is None:
-            return
-        command = array("d")
-        command.frombytes(velocity.tobytes())
-        self._command.data = command
-        self._command_pub.publish(self._command)
-        if stream.ended is not None:
-            self._end_stream(stream.summary)
-            self.get_logger().info(f"trial stream ended: {stream.ended}")
+        server = self.server
+        if server.stream is None or not server.config.stream:
+            return  # between trials: no lock, nothing to do
+        with server.lock:
+            stream = server.stream
+            if stream is None or stream.ended is not None:
+                return
+            stamp = msg.header.stamp
+            velocity = stream.command(msg.name, msg.position, stamp.sec * 1_000_000_000
+                                      + stamp.nanosec)
+            if velocity is not None:
+                command = array("d")
+                command.frombytes(velocity.tobytes())
+                self._command.data = command
+                self._command_pub.publish(self._command)
+            if stream.ended is not None:
+                self._end_stream(stream.summary)
+                self.get_logger().info(f"trial stream ended: {stream.ended}")
 
     def _end_stream(self, summary: StreamSummary) -> None:
         """Leave the robot still (the last command a controller holds is zero) and say what
@@ -178,7 +202,11 @@ class LearnerNode(Node):
                            mean_exploration=summary.mean_exploration,
                            max_exploration=summary.max_exploration,
                            mean_iterations=summary.mean_iterations,
-                           peak_speed=summary.peak_speed)
+                           peak_speed=summary.peak_speed,
+                           peak_limit_fraction=summary.peak_limit_fraction,
+                           bounded_commands=summary.bounded_commands,
+                           max_excursion=summary.max_excursion,
+                           resent_commands=summary.resent_commands)
         msg.header.stamp = self.get_clock().now().to_msg()
         self._summary_pub.publish(msg)
 
@@ -193,5 +221,21 @@ class LearnerNode(Node):
                 f"command sent ({stream.skipped} skipped so far)")
 
 
+def _spin(node: LearnerNode) -> None:
+    services = MultiThreadedExecutor(num_threads=2)
+    services.add_node(node)
+    thread = spin_in_thread(services, "learner_services")
+    stream = SingleThreadedExecutor()
+    stream.add_node(node.stream_node)
+    try:
+        spin(stream)
+    finally:
+        stream.shutdown()
+        services.shutdown()
+        thread.join(5.0)
+        node.stream_node.destroy_node()
+
+
 def main(args: list[str] | None = None) -> None:
-    sys.exit(run_node(LEARNER.node, LearnerNode, args))
+    sys.setswitchinterval(SWITCH_INTERVAL)
+    sys.exit(run_node(LEARNER.node, LearnerNode, args, spinner=_spin))

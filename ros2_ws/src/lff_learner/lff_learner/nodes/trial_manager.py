@@ -164,7 +164,9 @@ class TrialManager(Node):
                     trial_id=record.trial_id, success=record.success, reward=record.reward,
                     exploration=summary.mean_exploration, duration=record.duration,
                     failure_mode=record.failure_mode, bag_path=record.bag_path,
-                    state="trial done", peak_speed=summary.peak_speed))
+                    state="trial done", peak_speed=summary.peak_speed,
+                    peak_limit_fraction=summary.peak_limit_fraction,
+                    stop_reason=summary.stop_reason))
 
             runner = SessionRunner(DdsLearner(self.io),
                                    DdsWorld(self.io, self.config.robot, self._outcome_pub.publish),

@@ -44,7 +44,7 @@ def prompt_label(pending: TrialOutcome, ask: Callable[[str], str] = input,
                               grade=GRADES[grade], reward=math.nan, note=note)
 
 
-class Labeller:
+class LabelClient:
     """Client side of ~/label_trial and ~/pending_label of one trial manager."""
 
     def __init__(self, node: Node, manager: str = "/trial_manager") -> None:

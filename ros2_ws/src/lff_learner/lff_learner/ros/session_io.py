@@ -208,6 +208,8 @@ class DdsLearner:
         reply = io.call(io.update, UpdateModel.Request(
             bag_path=record.bag_path, success=record.success, failure_mode=record.failure_mode,
             reward=reward, weight=record.weight))
+        if reply.result == UpdateModel.Response.RESULT_FAILED:  # never spend trials on it
+            raise SessionError(f"the learner cannot store its model: {reply.message}")
         if not reply.ok:  # the learner keeps its model; the trial stays recorded
             raise Unmergeable(reply.message)
         io.status = reply.status
@@ -399,7 +401,8 @@ def stream_summary(msg: TrialSummary) -> StreamSummary:
     """A TrialSummary message as the runner's :class:`~lff_learner.stream.StreamSummary`."""
     return StreamSummary(msg.commands, msg.skipped_states, msg.duration, msg.mean_exploration,
                          msg.max_exploration, msg.mean_iterations, msg.peak_speed,
-                         msg.stop_reason)
+                         msg.stop_reason, msg.peak_limit_fraction, msg.bounded_commands,
+                         msg.max_excursion, msg.resent_commands)
 
 
 def outcome_message(data: TrialOutcomeData) -> TrialOutcome:

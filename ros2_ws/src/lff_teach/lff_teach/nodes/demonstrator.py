@@ -1,7 +1,7 @@
 """The kinesthetic demonstrator: a scripted human hand pushing the simulated arm in teach mode.
 
     ros2 run lff_sim_bridge sim --ros-args -p task:=flipup \\
-        -p 'teach_joints:=["wam/shoulder_pitch_joint"]' -p lockstep_timeout:=1.0
+        -p 'teach_joints:=["wam/shoulder_pitch_joint"]' -p lockstep_timeout:=2.0
     ros2 run lff_teach teach --ros-args -p task:=flipup -p use_sim_time:=true \\
         -p 'joints:=["wam/shoulder_pitch_joint"]'
     ros2 run lff_teach demonstrator --ros-args -p task:=flipup -p kind:=too_little -p seed:=3

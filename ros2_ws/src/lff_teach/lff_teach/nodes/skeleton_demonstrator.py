@@ -1,7 +1,7 @@
 """The skeleton demonstrator: synthetic throw-over-head actors as a 30 fps Skeleton stream.
 
     ros2 run lff_teach teach --ros-args -p mode:=skeleton -p task:=nao_basket \\
-        -p target_min:=-2.0 -p target_max:=-1.3
+        -p target_min:=-2.0 -p target_max:=-0.9
     ros2 run lff_teach skeleton_demonstrator --ros-args -p actor:=3 -p repetition:=1
 
 Node ``skeleton_demonstrator``; parameters in config/skeleton_demonstrator.yaml. It publishes

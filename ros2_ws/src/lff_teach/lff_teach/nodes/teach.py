@@ -35,8 +35,7 @@ from lff_common.ros.qos import profile
 from lff_common.ros.startup import start_node
 from lff_teach.config import TEACH
 from lff_teach.teach_prompt import HELP, PROMPT, parse_command
-from lff_teach.teach_session import NAO_ARM_JOINTS, Reply, TeachConfig, TeachSession
-from lff_teach.refinement import ThrowRefinement
+from lff_teach.teach_session import NAO_ARM_JOINTS, Reply, TeachSession
 
 #: Incoming streams: best effort matches reliable and best-effort publishers alike; the depth
 #: absorbs a stalled executor (a bag being closed or relabelled) without losing samples.
@@ -56,14 +55,7 @@ class TeachNode(Node):
 
     def __init__(self) -> None:
         super().__init__(TEACH.node)
-        c = declare_parameters(self, TEACH)
-        refinement = ThrowRefinement(
-            start_angle=c.start_angle, end_angle=c.end_angle,
-            target=(c.target_min, c.target_max), rate=c.resample_rate, max_gap=c.max_gap,
-            min_samples=c.min_samples, min_confidence=c.min_confidence)
-        self.config = TeachConfig(mode=c.mode, output_dir=c.output_dir, joints=list(c.joints),
-                                  task=c.task, robot=c.robot, demonstrator=c.demonstrator,
-                                  refinement=refinement, state_topic=c.state_topic)
+        c = self.config = declare_parameters(self, TEACH)
         state_topic, skeleton_topic, view_topic = c.state_topic, c.skeleton_topic, c.view_topic
         self.interactive = c.interactive
         self.session = TeachSession(self.config, log_error=self.get_logger().error)

@@ -1,0 +1,146 @@
+"""Where a learned model may drive a robot: the robot's limits and the demonstrated region.
+ROS-free.
+
+A model is learnt from a few demonstrations; far from them its velocity field means nothing (and
+far enough, standardising a state overflows). Every velocity the learner serves therefore passes
+an :class:`Envelope`:
+
+- a state outside the demonstrated range of a joint by more than the margin is refused: a query
+  gets no velocity, a trial's stream ends with a zero command and the reason ``left_region``;
+- a velocity is scaled down, direction kept, until no joint exceeds its velocity limit;
+- a velocity that is not finite is refused.
+
+The demonstrated region is the per-joint [min, max] of every demonstrated position (rest
+included: trials start there); the margin is ``margin_fraction`` of that joint's demonstrated
+range, at least :data:`MIN_MARGIN`, and the region never reaches past the joint's position limits.
+The limits come from the robot's model file (:func:`Limits.of_robot`), as a real robot's driver
+would enforce them.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from lff_common import validation
+
+MIN_MARGIN = 0.05
+"""The smallest margin beyond the demonstrated range of a joint [rad]: a joint the
+demonstrations hardly moved still gets room for tremor."""
+MARGIN_FRACTION = 0.5
+"""The default margin, as a fraction of each joint's demonstrated range."""
+
+
+@dataclass(frozen=True, eq=False)
+class Limits:
+    """A robot's limits for some of its joints.
+
+    Attributes
+    ----------
+    robot : the robot's name ("" when the limits were given by hand)
+    joints : the joints, in the model's order
+    lower, upper : (D,) position limits [rad] (infinite when unknown)
+    velocity : (D,) velocity limits [rad/s], finite and positive
+    """
+
+    robot: str
+    joints: tuple[str, ...]
+    lower: np.ndarray
+    upper: np.ndarray
+    velocity: np.ndarray
+
+    def __post_init__(self) -> None:
+        n = len(validation.names(self.joints, "joints"))
+        lower = validation.float_array(self.lower, "lower", shape=(n,), finite=False)
+        upper = validation.float_array(self.upper, "upper", shape=(n,), finite=False)
+        if np.isnan(lower).any() or np.isnan(upper).any() or (lower >= upper).any():
+            raise ValueError("position limits must have lower < upper for every joint")
+        velocity = validation.float_array(self.velocity, "velocity limits", shape=(n,))
+        if (velocity <= 0).any():
+            raise ValueError(f"velocity limits must be > 0 rad/s, got {velocity.tolist()}")
+        for name, value in (("lower", lower), ("upper", upper), ("velocity", velocity)):
+            object.__setattr__(self, name, value)
+
+    @classmethod
+    def of_robot(cls, robot: str, joints: Sequence[str]) -> "Limits":
+        """The limits of ``joints`` in the robot model ``robot`` (lff_sim_bridge's models).
+
+        Raises
+        ------
+        ValueError
+            an unknown robot, or a joint it does not have
+        """
+        from lff_sim_bridge.robot import load_robot
+
+        model = load_robot(robot)
+        index = model.indices(joints)
+        return cls(robot, tuple(joints), model.lower[index], model.upper[index],
+                   model.velocity_limit[index])
+
+    @classmethod
+    def given(cls, joints: Sequence[str], velocity: Sequence[float]) -> "Limits":
+        """Velocity limits given by hand, without position limits (a robot that has no model
+        here)."""
+        n = len(joints)
+        return cls("", tuple(joints), np.full(n, -np.inf), np.full(n, np.inf),
+                   np.asarray(velocity, dtype=float))
+
+
+@dataclass(frozen=True, eq=False)
+class Envelope:
+    """The states a model may act in and the velocities it may command.
+
+    Parameters
+    ----------
+    joints : the model's joints
+    region : (D, 2) demonstrated [min, max] positions [rad]
+    limits : the robot's limits; None: none known (a library model, not driving a robot: only
+        the region bounds it)
+    margin_fraction : allowed distance beyond the region, as a fraction of each joint's range
+    """
+
+    joints: tuple[str, ...]
+    region: np.ndarray
+    limits: Limits | None
+    margin_fraction: float = MARGIN_FRACTION
+
+    def __post_init__(self) -> None:
+        n = len(self.joints)
+        region = validation.float_array(self.region, "region", shape=(n, 2))
+        if (region[:, 0] > region[:, 1]).any():
+            raise ValueError("region must hold [min, max] per joint")
+        fraction = validation.positive(self.margin_fraction, "margin_fraction", allow_zero=True)
+        margin = np.maximum(fraction * (region[:, 1] - region[:, 0]), MIN_MARGIN)
+        object.__setattr__(self, "region", region)
+        object.__setattr__(self, "margin", margin)
+        low, high = region[:, 0] - margin, region[:, 1] + margin
+        if self.limits is not None:
+            low, high = np.maximum(low, self.limits.lower), np.minimum(high, self.limits.upper)
+        object.__setattr__(self, "low", low)
+        object.__setattr__(self, "high", high)
+
+    def excursion(self, state: np.ndarray) -> float:
+        """How far (D,) ``state`` lies outside the demonstrated region [rad] (0 inside)."""
+        below = self.region[:, 0] - state
+        above = state - self.region[:, 1]
+        return float(max(np.max(below), np.max(above), 0.0))
+
+    def outside(self, state: np.ndarray) -> str | None:
+        """Why (D,) ``state`` [rad] is outside the envelope, or None when it is inside (a
+        non-finite state is outside)."""
+        bad = ~((state >= self.low) & (state <= self.high))
+        if not bad.any():
+            return None
+        i = int(np.flatnonzero(bad)[0])
+        return (f"{self.joints[i]} at {state[i]:.4g} rad is outside the demonstrated range "
+                f"[{self.region[i, 0]:.4g}, {self.region[i, 1]:.4g}] rad by more than its "
+                f"margin {self.margin[i]:.3g} rad (or its joint limits)")
+
+    def bound(self, velocity: np.ndarray) -> tuple[np.ndarray, float]:
+        """``velocity`` scaled down (direction kept) to the velocity limits, and the largest
+        |v_i| / limit_i before scaling (0 without limits)."""
+        if self.limits is None:
+            return velocity, 0.0
+        fraction = float(np.max(np.abs(velocity) / self.limits.velocity))
+        return (velocity / fraction if fraction > 1.0 else velocity), fraction
