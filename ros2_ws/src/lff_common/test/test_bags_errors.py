@@ -3,6 +3,7 @@ no half-written bag ever sits under the final name."""
 import os
 import pickle
 import threading
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -356,3 +357,45 @@ def test_damaged_files_give_bag_errors_and_nothing_else(tmp_path, joint_states, 
             assert str(exc).startswith(f"{bag}: ")
         (bag / name).write_bytes(originals[name])
     assert failures > 24
+
+
+def test_a_failed_close_keeps_what_was_recorded_and_says_where(tmp_path, monkeypatch):
+    bag = BagRecorder(tmp_path / "trial")
+    bag.add_topic(JOINT_STATES_TOPIC, "sensor_msgs/msg/JointState")
+    for k in range(20):
+        bag.write_message(JOINT_STATES_TOPIC, k + 1, joint_state_message(["a"], [0.1 * k]))
+
+    real_rename, calls = os.rename, []
+
+    def full_disk_once(*args):  # the move into place fails, the move aside does not
+        calls.append(args)
+        if len(calls) == 1:
+            raise OSError(28, "No space left on device")
+        return real_rename(*args)
+    monkeypatch.setattr(os, "rename", full_disk_once)
+    with pytest.raises(BagError, match="what was recorded is kept in .*trial.incomplete"):
+        bag.close()
+    monkeypatch.undo()
+    kept = tmp_path / "trial.incomplete"
+    assert not (tmp_path / "trial").exists()
+    # the samples are there: the inner bag was finished before the rename failed
+    assert len(read_demo_bag(kept / "trial").joint_states) == 20
+    # and nothing blocks the next recording of the same name
+    with BagRecorder(tmp_path / "trial") as again:
+        again.add_topic(JOINT_STATES_TOPIC, "sensor_msgs/msg/JointState")
+        again.write_message(JOINT_STATES_TOPIC, 1, joint_state_message(["a"], [0.0]))
+    assert (tmp_path / "trial" / "metadata.yaml").is_file()
+
+
+def test_replacing_a_bag_switches_in_one_rename_of_its_metadata(tmp_path, joint_states, info,
+                                                                monkeypatch):
+    bag = good_bag(tmp_path, joint_states, info)
+    replacement = JointStates(names=list(info.joints), stamps=[0.0], positions=[[1.0, 2.0]])
+    renames = []
+    real_replace = os.replace
+    monkeypatch.setattr(os, "replace", lambda a, b: (renames.append(b), real_replace(a, b)))
+    write_demo_bag(bag, replacement, info, overwrite=True)
+    # the only rename into the bag is of its metadata: before it the old bag, after it the new
+    assert [p for p in renames if Path(p).parent == bag] == [bag / "metadata.yaml"]
+    np.testing.assert_array_equal(read_demo_bag(bag).joint_states.positions, [[1.0, 2.0]])
+    assert len(list(bag.glob("*.mcap"))) == 1  # the old storage file is gone

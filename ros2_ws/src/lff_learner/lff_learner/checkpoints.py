@@ -10,6 +10,8 @@ import re
 from os import PathLike
 from pathlib import Path
 
+from lff_common.atomic import remove_stale_temporaries
+
 from .model import LearnedModel
 
 _NAME = re.compile(r"^model_(\d{6,})\.npz$")
@@ -49,18 +51,22 @@ class CheckpointStore:
         model.save(path)
         return path
 
-    def latest(self) -> tuple[Path, LearnedModel, list[str]] | None:
-        """The newest readable checkpoint, or None when there is none.
+    def latest(self) -> tuple[Path | None, LearnedModel | None, list[str]]:
+        """The newest readable checkpoint. The temporary files of saves that were killed are
+        removed first.
 
         Returns
         -------
-        path, model, problems : ``problems`` lists newer checkpoints that could not be read
-            (each "<path>: <reason>"), so a caller can say what it skipped
+        path, model, problems : the checkpoint and its model (None, None when there is no
+            readable one); ``problems`` lists newer checkpoints that could not be read (each
+            "<path>: <reason>") and the temporary files removed, so a caller can say what it
+            skipped
         """
-        problems = []
+        problems = [f"{path}: the temporary file of an unfinished save, removed"
+                    for path in remove_stale_temporaries(self.directory)]
         for path in reversed(self.paths()):
             try:
                 return path, LearnedModel.load(path), problems
             except ValueError as exc:
                 problems.append(str(exc))
-        return None
+        return None, None, problems

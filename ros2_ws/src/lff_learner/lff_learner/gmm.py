@@ -348,7 +348,11 @@ def _m_step(X: np.ndarray, weights: np.ndarray, resp: np.ndarray,
 
 def _run_em(X: np.ndarray, weights: np.ndarray, start: tuple[np.ndarray, ...],
             ridge: np.ndarray, tol: float, max_iter: int):
-    """EM from ``start``; returns (params, n_iter, converged, log_likelihood at params)."""
+    """EM from ``start``; returns (params, n_iter, converged, log_likelihood at params).
+
+    Converged: an iteration changed the mean log-likelihood by less than ``tol`` (the loop then
+    stops after that iteration's M-step), or the last M-step did: a warm start at a converged
+    model is converged after one iteration, also with ``max_iter`` 1."""
     total = weights.sum()
     params = start
     prec_chol = _precision_cholesky(params[2])
@@ -365,4 +369,5 @@ def _run_em(X: np.ndarray, weights: np.ndarray, start: tuple[np.ndarray, ...],
         previous = current
     log_likelihood = float(weights @ _logsumexp(_log_gaussian(X, params[1], prec_chol)
                                                 + np.log(params[0])))
+    converged = converged or abs(log_likelihood / total - current) < tol
     return params, n_iter, converged, log_likelihood

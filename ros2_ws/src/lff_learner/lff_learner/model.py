@@ -44,6 +44,12 @@ METHODS = ("dmm", "mean", "balanced")
 #: which a floor only flattens, so they keep the numerical ridge.
 DEFAULT_REG_COVAR = {"dmm": 0.2, "mean": 1e-6, "balanced": 1e-6}
 FILE_FORMAT = "lff_learner.model/1"
+MIN_TRIAL_POINTS = 10
+"""The fewest moving samples a trial needs to be merged (50 ms at 200 Hz): a shorter one says
+nothing about a motion."""
+MAX_TRIAL_WEIGHT = 10.0
+"""The largest multiplier of a trial's point weights (the grades use 0.5 to 2): one trial must
+not outweigh everything the model holds."""
 # Hyper-parameters and fit statistics of each mixture kept in the metadata.
 _MIXTURE_PARAMS = ("reg_covar", "tol", "max_iter")
 _MIXTURE_STATS = ("n_iter_", "converged_", "log_likelihood_", "total_weight_", "n_points_")
@@ -217,7 +223,8 @@ class LearnedModel:
             standardised units)
         reward : the trial's reward in [0, 1] ([GB12] Sect. 4.3); NaN: unweighted. Required for a
             reward-weighted model
-        weight : multiplier of the trial's point weights (human grades), >= 0
+        weight : multiplier of the trial's point weights (human grades), in
+            [0, :data:`MAX_TRIAL_WEIGHT`]
         random_state : None, int or Generator for the draws from the model
         source : where the trial came from (its bag path), appended to ``sources``; default
             "trial <n>"
@@ -232,6 +239,11 @@ class LearnedModel:
         if points.shape[1] != 2 * self.n_dims:
             raise ValueError(f"trial positions must have {self.n_dims} columns (joints "
                              f"{', '.join(self.joints)}), got {points.shape[1] // 2}")
+        if len(points) < MIN_TRIAL_POINTS:
+            raise ValueError(f"the trial moves for {len(points)} samples; a trial needs at least "
+                             f"{MIN_TRIAL_POINTS} to be merged")
+        if not 0.0 <= validation.real(weight, "weight") <= MAX_TRIAL_WEIGHT:
+            raise ValueError(f"weight must be in [0, {MAX_TRIAL_WEIGHT:g}], got {weight:g}")
         reward = float(reward)
         if self.reward_weighted and math.isnan(reward):
             raise ValueError("this model was fitted reward-weighted: give the trial's reward")

@@ -131,11 +131,11 @@ class ModelServer:
 
     def start_up(self) -> Answer:
         """Resume the newest readable checkpoint, else fit ``demo_bags`` when given."""
-        resumed = self.store.latest() if self.store is not None else None
-        if resumed is not None:
-            path, model, problems = resumed
-            for problem in problems:
-                self.log.warning(f"skipped an unreadable checkpoint: {problem}")
+        path, model, problems = self.store.latest() if self.store is not None else (None, None,
+                                                                                     [])
+        for problem in problems:
+            self.log.warning(f"skipped: {problem}")
+        if model is not None:
             self._install(model, str(path))
             return Answer(True, f"resumed {model.method} model from {path} (K="
                                 f"{model.n_components}, {model.n_updates} updates)")
@@ -260,7 +260,7 @@ class ModelServer:
                     times = stamps
                 source = source or f"inline trajectory {model.n_updates + 1}"
             updated = model.update(points, times, success=success, failure_mode=failure_mode,
-                                   reward=reward, weight=weight if weight > 0 else 1.0,
+                                   reward=reward, weight=weight if weight != 0 else 1.0,
                                    random_state=self._seed("update"), source=source)
         except (BagError, ValueError) as exc:
             return Answer(False, f"update rejected: {exc}")

@@ -31,7 +31,7 @@ import numpy as np
 from lff_common.bags import (DEMO_INFO_TOPIC, PARTIAL_SUFFIX, TRIAL_OUTCOME_TOPIC, BagError,
                             demo_info_data, read_bag, trial_outcome_data)
 
-from lff_common.atomic import atomic_write
+from lff_common.atomic import atomic_write, remove_stale_temporaries
 
 #: How a human grade scales the merged trial's point weights ([GB12] Sect. 8 tutelage). A trial
 #: graded better than the previous one pulls the model towards it twice as hard (the seeds'
@@ -159,6 +159,7 @@ class SessionDirectory:
         OSError
             the directory cannot be created or written
         """
+        remove_stale_temporaries(self.path)
         if self.settings_file.is_file():
             stored = self.settings()
             if stored != settings:

@@ -208,3 +208,15 @@ def test_bad_hyper_parameters_and_unfitted_use_are_refused(data):
     other = GaussianMixture(2, random_state=0).fit(data)
     with pytest.raises(ValueError, match="components"):
         GaussianMixture(3, init=other).fit(data)
+
+
+def test_a_warm_start_at_a_converged_model_reports_convergence(data):
+    # scikit-learn's warm-start behaviour: one EM step at a converged model has converged
+    fitted = GaussianMixture(3, random_state=4, tol=1e-6).fit(data)
+    assert fitted.converged_
+    again = GaussianMixture(3, init=fitted, max_iter=1, tol=1e-6).fit(data)
+    assert again.converged_ and again.n_iter_ == 1
+    np.testing.assert_allclose(again.means_, fitted.means_, atol=1e-4)
+    # one step from a poor start has not
+    poor = GaussianMixture.from_parameters(np.full(3, 1 / 3), data[:3], np.stack([np.eye(2)] * 3))
+    assert not GaussianMixture(3, init=poor, max_iter=1, tol=1e-6).fit(data).converged_

@@ -225,3 +225,45 @@ def test_each_method_gets_its_covariance_floor_unless_one_is_given(dataset, tmp_
                       reg_covar=0.05)
     given.update(motion(1.2, 12)[1][:, None], 0.002, random_state=0).save(tmp_path / "m.npz")
     assert LearnedModel.load(tmp_path / "m.npz").mixtures[0].reg_covar == 0.05
+
+
+def damaged_copy(dmm, path, **metadata):
+    """``dmm`` saved at ``path`` with metadata fields replaced (a checkpoint edited by hand or
+    by a bug)."""
+    dmm.save(path)
+    with np.load(path) as data:
+        arrays = dict(data)
+    stored = json.loads(str(arrays["metadata"]))
+    stored.update(metadata)
+    arrays["metadata"] = np.array(json.dumps(stored))
+    np.savez(path, **arrays)
+    return path
+
+
+@pytest.mark.parametrize("field, value", [("max_duration", -1.0), ("dt", 0.0),
+                                          ("n_updates", -3), ("rest_speed", float("nan")),
+                                          ("joints", ["a", "a"])])
+def test_every_loaded_field_is_checked(dmm, tmp_path, field, value):
+    path = damaged_copy(dmm, tmp_path / "bad.npz", **{field: value})
+    with pytest.raises(ValueError, match=f"bad.npz.*{field.split('_')[0]}"):
+        LearnedModel.load(path)
+
+
+def test_the_store_skips_unreadable_newest_checkpoints_and_says_which(dmm, tmp_path):
+    from lff_learner.checkpoints import CheckpointStore
+    store = CheckpointStore(tmp_path)
+    good = store.save(dmm)
+    empty = tmp_path / "model_000002.npz"
+    empty.write_bytes(b"")                                   # a crash mid-copy: zero bytes
+    damaged_copy(dmm, tmp_path / "model_000003.npz", max_duration=-1.0)
+    stale = tmp_path / ".model_000004.npz.abcd1234.tmp"      # a save killed before its rename
+    stale.write_bytes(b"partial")
+    path, model, problems = store.latest()
+    assert path == good and model.n_points == dmm.n_points
+    assert len(problems) == 3 and not stale.exists()
+    assert any("model_000003.npz" in p and "max_duration" in p for p in problems)
+    assert any("model_000002.npz" in p for p in problems)
+    empty.unlink()
+    (tmp_path / "model_000003.npz").unlink()
+    good.unlink()
+    assert store.latest() == (None, None, [])

@@ -1,9 +1,10 @@
 """Write rosbag2 bags (metadata.yaml version 9, MCAP storage) that never look complete early.
 
 A :class:`BagRecorder` writes into ``<name>.partial/<name>/`` next to the final path and renames
-that directory to ``<name>`` only once the bag is closed, so a crash or an error leaves a
-``.partial`` directory (not a rosbag2 directory: no metadata.yaml at its top) and never a
-half-written bag under the final name. The bag inside is exactly what ros2 bag (Jazzy) writes:
+that directory to ``<name>`` only once the bag is closed and flushed to the disk, so a crash
+leaves a ``.partial`` directory (not a rosbag2 directory: no metadata.yaml at its top) and never
+a half-written bag under the final name. A recording whose write or close fails is kept as
+``<name>.incomplete``, and the error says so: nothing recorded is thrown away. The bag inside is exactly what ros2 bag (Jazzy) writes:
 metadata.yaml version 9 with the offered QoS profiles as YAML lists, ``cdr`` serialisation, and
 an MCAP file with ``ros2msg`` schemas and the ``rosbag2`` metadata record.
 """
@@ -22,8 +23,10 @@ from typing import Any
 from rosbags.interfaces import (Connection, Qos, QosDurability, QosHistory, QosLiveliness,
                                 QosReliability, QosTime)
 from rosbags.rosbag2 import StoragePlugin, Writer, WriterError
+from ruamel.yaml import YAML
 
 from lff_common import interfaces, validation
+from lff_common.atomic import fsync_directory, fsync_tree
 from lff_common.bags.errors import BagError
 from lff_common.bags.layout import (DEMO_INFO_TOPIC, DEMO_INFO_TYPE, JOINT_STATE_TYPE,
                                    JOINT_STATES_TOPIC, ROSBAG2_VERSION, SKELETON_TOPIC,
@@ -34,6 +37,8 @@ from lff_common.bags.records import DemoInfoData, JointStates, SkeletonFrame
 from lff_common.bags.typestore import typestore
 
 PARTIAL_SUFFIX = ".partial"
+INCOMPLETE_SUFFIX = ".incomplete"
+"""Where a recording that could not be finished is kept (the write or the close failed)."""
 
 # RMW_DURATION_INFINITE, the value Jazzy's recorder stores for unset deadlines and lifespans.
 _INFINITE = QosTime(sec=9223372036, nsec=854775807)
@@ -225,8 +230,9 @@ class BagRecorder:
                 self._writer.close()
                 self._install()
             except (OSError, WriterError) as exc:
-                self._discard()
-                raise BagError(self.path, f"could not finish the bag: {exc}") from None
+                kept = self._keep_incomplete()
+                raise BagError(self.path, f"could not finish the bag: {exc}; what was "
+                                          f"recorded is kept in {kept}") from None
             self._state = "closed"
             return self.path
 
@@ -271,22 +277,38 @@ class BagRecorder:
         try:
             self._writer.write(connection, timestamp, data)
         except OSError as exc:
-            self._discard()
-            raise BagError(self.path, f"write failed, recording aborted: {exc}") from None
+            try:
+                self._writer.close()
+            except (OSError, WriterError):
+                pass  # the disk refused the write: the file is what it is
+            kept = self._keep_incomplete()
+            raise BagError(self.path, f"write failed, recording stopped: {exc}; what was "
+                                      f"recorded is kept in {kept}") from None
         self._counts[topic] += 1
 
     def _install(self) -> None:
+        """Move the finished bag to its name in one rename, after flushing it to the disk, so
+        that after a crash the name holds a whole bag or none (or the old one)."""
         written = self.partial / self.path.name
+        fsync_tree(written)
         if self._overwrite and self.path.exists():
-            # Rename the old bag out of the way first: os.rename cannot replace a non-empty
-            # directory, and the new bag must appear under its name in one step.
-            old = self.path.with_name(f".{self.path.name}.replaced-{os.getpid()}")
-            os.rename(self.path, old)
-            os.rename(written, self.path)
-            shutil.rmtree(old)
+            replace_bag(self.path, written)
         else:
             os.rename(written, self.path)
-        self.partial.rmdir()
+        fsync_directory(self.path.parent)
+        shutil.rmtree(self.partial)
+
+    def _keep_incomplete(self) -> Path:
+        """Move what was recorded to ``<name>.incomplete[-N]`` beside the final name (not a
+        name a reader takes for a bag, nor one that blocks the next recording); its path."""
+        self._state = "aborted"
+        kept = self.path.with_name(self.path.name + INCOMPLETE_SUFFIX)
+        n = 1
+        while kept.exists():
+            n += 1
+            kept = self.path.with_name(f"{self.path.name}{INCOMPLETE_SUFFIX}-{n}")
+        os.rename(self.partial, kept)
+        return kept
 
     def _discard(self) -> None:
         self._state = "aborted"
@@ -295,6 +317,46 @@ class BagRecorder:
         except OSError:
             pass  # the storage is being thrown away; its own close errors do not matter
         shutil.rmtree(self.partial, ignore_errors=True)
+
+
+def replace_bag(path: Path, new: Path) -> None:
+    """Replace the bag at ``path`` by the finished bag ``new`` with one atomic rename.
+
+    A directory cannot be renamed over a non-empty one, so the new storage file moves into the
+    old bag under a fresh name, then the new metadata.yaml (naming that file) replaces the old
+    one: that rename is the switch. Until it, readers see the old bag; after it, the new one. The
+    old storage file is removed last.
+    """
+    metadata = YAML(typ="safe")
+    info = metadata.load((new / "metadata.yaml").read_text())
+    bag = info["rosbag2_bagfile_information"]
+    old_files = [path / Path(p).name for p in metadata.load(
+        (path / "metadata.yaml").read_text())["rosbag2_bagfile_information"][
+        "relative_file_paths"]]
+    renamed = {}
+    for relative in bag["relative_file_paths"]:
+        stem, suffix = os.path.splitext(Path(relative).name)
+        k = 1
+        while (path / f"{stem}.{k}{suffix}").exists() or \
+                path / f"{stem}.{k}{suffix}" in old_files:
+            k += 1
+        target = f"{stem}.{k}{suffix}"
+        os.rename(new / Path(relative).name, path / target)
+        renamed[relative] = target
+    bag["relative_file_paths"] = [renamed[p] for p in bag["relative_file_paths"]]
+    for entry in bag.get("files") or []:
+        entry["path"] = renamed.get(entry["path"], entry["path"])
+    staged = new / "metadata.yaml"
+    with staged.open("w") as stream:
+        metadata.dump(info, stream)
+        stream.flush()
+        os.fsync(stream.fileno())
+    fsync_directory(path)
+    os.replace(staged, path / "metadata.yaml")
+    fsync_directory(path)
+    for old in old_files:
+        if old.name not in renamed.values():
+            old.unlink(missing_ok=True)
 
 
 def write_demo_bag(path: str | PathLike[str], joint_states: JointStates,
