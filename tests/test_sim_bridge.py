@@ -80,7 +80,7 @@ class SimClient:
 
     def __init__(self, ros, launch, name: str, **params) -> None:
         self.ros, self.name = ros, name
-        params = {"robot": "wam", "task": "", "lockstep_timeout": 1.0,
+        params = {"robot": "wam", "task": "none", "lockstep_timeout": 1.0,
                   "command_topic": f"/{name}/commands", **params}
         self.proc = launch.run("lff_sim_bridge", "sim", name=name, params=params, remaps={
             "__node": name, "/joint_states": f"/{name}/joint_states",
@@ -341,7 +341,7 @@ def test_teach_mode_guide_torque_moves_the_teach_joint_and_the_others_hold(sim, 
 ])
 def test_invalid_parameters_stop_the_node_with_a_reason(launch, params, words):
     proc = launch.run("lff_sim_bridge", "sim", name="sim_bad_params",
-                      params={"task": "", **params})
+                      params={"task": "none", **params})
     assert proc.popen.wait(30.0) != 0
     log = proc.log_text()
     assert "cannot start" in log and all(w in log for w in words), log

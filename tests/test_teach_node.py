@@ -23,11 +23,11 @@ from lff_common.processes import ros2_run
 from lff_msgs.msg import Skeleton
 from lff_msgs.srv import LabelDemo, StartDemo, StopDemo
 from lff_common.bags import (DEMO_INFO_TOPIC, JOINT_STATES_TOPIC, PARTIAL_SUFFIX, SKELETON_TOPIC,
-                            BagError, read_bag, read_demo_bag)
+                             BagError, BagRecorder, DemoInfoData, JointStates, SkeletonFrame,
+                             joint_state_message, read_bag, read_demo_bag, write_demo_bag)
 from lff_teach.teach_prompt import Command, parse_command
 from lff_teach.teach_session import NAO_ARM_JOINTS, nao_arm_angles, new_bag_path
 from lff_teach.refinement import NAO_RIGHT_ARM_LIMITS, refine_skeleton_throw
-from lff_common.bags import SkeletonFrame
 from lff_teach.skeleton import track_right_arm
 from lff_teach.synthetic_skeleton import sparse_throws, throw_over_head
 
@@ -518,3 +518,30 @@ def test_nao_joints_of_hand_made_arm_poses():
         assert angles["RShoulderPitch"] == pytest.approx(pitch, abs=1e-12), name
         assert angles["RShoulderRoll"] == pytest.approx(roll, abs=1e-12), name
         assert angles["RElbowRoll"] == pytest.approx(elbow_roll, abs=1e-12), name
+
+
+def test_label_rewrites_only_bags_under_its_own_output_dir(ros, launch, tmp_path):
+    teach = Teach(ros, launch, tmp_path, task="flipup")
+    teach.output_dir.mkdir(parents=True, exist_ok=True)
+    states = JointStates(names=["a"], stamps=np.arange(5) * 0.002, positions=np.zeros((5, 1)))
+    info = DemoInfoData(task="flipup", robot="wam", joints=("a",), labelled=True,
+                        success=False, failure_mode="too_little", reward=0.3)
+    shipped = write_demo_bag(tmp_path / "shipped" / "too_little", states, info)
+    before = read_demo_bag(shipped).info
+    for path in (shipped, teach.output_dir / ".." / "shipped" / "too_little",
+                 teach.output_dir):
+        refused = teach.label(bag_path=str(path), success=True, reward=1.0)
+        assert not refused.ok and "not a bag under this node's output_dir" in refused.message
+    assert read_demo_bag(shipped).info == before
+    # a plain bag (no /lff/demo_info) under its directory is labelled
+    with BagRecorder(teach.output_dir / "plain") as bag:
+        bag.add_topic(JOINT_STATES_TOPIC, "sensor_msgs/msg/JointState")
+        for k in range(5):
+            bag.write_message(JOINT_STATES_TOPIC, k + 1, joint_state_message(["a", "b"],
+                                                                             [0.1 * k, 0.0]))
+    plain = teach.label(bag_path=str(teach.output_dir / "plain"), success=False,
+                        failure_mode="too_much")
+    assert plain.ok, plain.message
+    labelled = read_demo_bag(teach.output_dir / "plain").info
+    assert (labelled.failure_mode, labelled.joints, labelled.task) == ("too_much", ("a", "b"),
+                                                                      "unknown")

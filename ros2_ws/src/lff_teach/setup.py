@@ -26,6 +26,7 @@ setup(
             f"demonstrator = {PACKAGE}.nodes.demonstrator:main",
             f"skeleton_demonstrator = {PACKAGE}.nodes.skeleton_demonstrator:main",
             f"bag_player = {PACKAGE}.nodes.bag_player:main",
+            f"label_bag = {PACKAGE}.label_bag:main",
         ],
     },
 )

@@ -35,6 +35,7 @@ from typing import Any, Callable, Hashable, Mapping, Protocol, Sequence, TypeVar
 
 import numpy as np
 
+from lff_sim_bridge.config import scene_task
 from lff_sim_bridge.robot import load_robot
 from lff_sim_bridge.sim import JointStateSample, Simulation
 from lff_sim_bridge.task import Outcome
@@ -138,7 +139,7 @@ class SimBridge:
         self._log = logger
         self._throttle = Throttle(WARNING_PERIOD)
         self._rng = np.random.default_rng(config.seed)
-        self._sim = self._simulation(config.task, self._rng)
+        self._sim = self._simulation(scene_task(config), self._rng)
         self._cond = threading.Condition()
         self._thread = threading.Thread(target=self._run_wall_clock, name="sim_wall_clock",
                                         daemon=True)

@@ -11,11 +11,24 @@ from lff_sim_bridge.robot import ROBOT_NAMES
 
 MODES = ("lockstep", "realtime")
 """``lockstep``: one control period per command received; ``realtime``: wall-clock stepping."""
+DEFAULT_TASKS = {"wam": "flipup", "nao": "nao_basket"}
+"""The task scene a robot starts in when the ``task`` parameter is empty (the others: none)."""
+NO_TASK = "none"
+"""The ``task`` value for the robot alone on a floor."""
+
+
+def scene_task(config: object) -> str:
+    """The task a sim config runs: its ``task``, the robot's default task when that is empty,
+    "" for the robot alone (``task`` "none")."""
+    if config.task == NO_TASK:
+        return ""
+    return config.task or DEFAULT_TASKS.get(config.robot, "")
 
 PARAMETERS = params.ParameterTable(interfaces.SIM_NODE, [
     params.string("robot", "wam", "robot model", choices=ROBOT_NAMES),
-    params.string("task", "flipup", "task scene (a registered task name); empty: the robot "
-                  "alone"),
+    params.string("task", "", "task scene (a registered task name); empty: the robot's "
+                  f"default ({', '.join(f'{r} {t}' for r, t in DEFAULT_TASKS.items())}, the "
+                  f"others none); {NO_TASK}: the robot alone"),
     params.string("mode", "lockstep", "lockstep (one control period per command) | realtime "
                   "(steps at wall-clock rate with the latest command)", choices=MODES),
     params.double("rate", 500.0, "control rate: one command / one /joint_states per period",

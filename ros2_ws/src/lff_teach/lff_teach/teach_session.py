@@ -36,17 +36,17 @@ import threading
 import time
 from collections import Counter
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from lff_common.bags import (DEMO_INFO_TOPIC, DEMO_INFO_TYPE, JOINT_STATE_TYPE,
-                            JOINT_STATES_TOPIC, PARTIAL_SUFFIX, QOS_LATCHED, SKELETON_TOPIC,
-                            SKELETON_TYPE, BagError, BagRecorder, DemoInfoData,
-                            demo_info_message, joint_state_message, read_demo_bag,
-                            rewrite_demo_info, seconds_to_ns, skeleton_frame)
+                             JOINT_STATES_TOPIC, PARTIAL_SUFFIX, QOS_LATCHED, SKELETON_TOPIC,
+                             SKELETON_TYPE, BagError, BagRecorder, DemoInfoData,
+                             demo_info_message, joint_state_message, label_bag, seconds_to_ns,
+                             skeleton_frame)
 from lff_common.bags.messages import NANOSECONDS
 from lff_common.bags.reader import decode_cdr
 from lff_teach.refinement import THROW_JOINT, RefinementError, ThrowRefinement, refine_throw
@@ -358,25 +358,29 @@ class TeachSession:
         Returns
         -------
         Reply
-            ok=false when nothing was recorded yet, for the bag being recorded, a bag that does
-            not read as a demonstration or has no DemoInfo, or an invalid label
+            ok=false when nothing was recorded yet, for the bag being recorded, a bag outside
+            ``output_dir`` (the node labels only its own recordings: not a shipped
+            demonstration, not a session's trial), a bag that does not read, or an invalid
+            label
         """
         with self._lock:
             path = Path(bag_path) if bag_path else self._last
             recording = self._take.recorder.path if self._take is not None else None
         if path is None:
             return Reply(False, "nothing recorded yet: name the bag to label (bag_path)")
-        if recording is not None and path.resolve() == recording.resolve():
+        own = self.output_dir.resolve()
+        resolved = path.resolve()
+        if resolved == own or not resolved.is_relative_to(own):
+            return Reply(False, f"{path} is not a bag under this node's output_dir {own} "
+                                f"(it resolves to {resolved}): the teach node labels only its "
+                                f"own recordings; label other bags with ros2 run lff_teach "
+                                f"label_bag", str(path))
+        if recording is not None and resolved == recording.resolve():
             return Reply(False, f"{path} is still being recorded: stop first, or give the "
                                 f"label at start", str(path))
         try:
-            info = read_demo_bag(path).info
-            if info is None:
-                return Reply(False, f"{path}: has no {DEMO_INFO_TOPIC} message to relabel",
-                             str(path))
-            info = replace(info, labelled=True, success=success, failure_mode=failure_mode,
-                           reward=reward, note=note or info.note, stamp=now)
-            rewrite_demo_info(path, info)
+            info = label_bag(resolved, success=success, failure_mode=failure_mode,
+                             reward=reward, note=note, stamp=now)
         except (ValueError, OSError) as exc:  # BagError, an invalid label, an unreadable path
             return Reply(False, f"not labelled: {exc}", str(path))
         return Reply(True, f"labelled {path}: {_describe_label(info)}", str(path))

@@ -29,7 +29,7 @@ from lff_common.bags.records import (DEFAULT_FRAME_ID, DemoInfoData, JointStates
                                      TrialOutcomeData)
 from lff_common.bags.recorder import (PARTIAL_SUFFIX, QOS_LATCHED, QOS_RELIABLE, QOS_SENSOR_DATA,
                                      BagRecorder, offered_qos, write_demo_bag)
-from lff_common.bags.relabel import rewrite_demo_info
+from lff_common.bags.relabel import label_bag, rewrite_demo_info
 
 __all__ = [
     "BagContents", "BagError", "BagRecorder", "DEFAULT_FRAME_ID", "DEMO_INFO_TOPIC", "DEMO_INFO_TYPE", "DEMO_KINDS",
@@ -39,7 +39,7 @@ __all__ = [
     "TRIAL_OUTCOME_TYPE", "TrialOutcomeData", "demo_info_data", "demo_info_message",
     "float64_multi_array_message", "header_message", "header_stamp_ns", "joint_state_message",
     "offered_qos",
-    "read_bag", "read_demo_bag", "rewrite_demo_info", "seconds_to_ns", "skeleton_frame",
+    "label_bag", "read_bag", "read_demo_bag", "rewrite_demo_info", "seconds_to_ns", "skeleton_frame",
     "skeleton_message", "time_message", "time_seconds", "trial_outcome_data",
     "trial_outcome_message", "write_demo_bag",
 ]

@@ -1,6 +1,9 @@
-"""Relabel a recorded demonstration: rewrite its bag with a new /lff/demo_info message."""
+"""Label or relabel a recorded demonstration: rewrite its bag with a new /lff/demo_info
+message (:func:`rewrite_demo_info`), or label a plain bag that has none (:func:`label_bag`)."""
 from __future__ import annotations
 
+import math
+from dataclasses import replace
 from os import PathLike
 from pathlib import Path
 
@@ -61,3 +64,43 @@ def rewrite_demo_info(path: str | PathLike[str], info: DemoInfoData) -> Path:
         bag.write_message(DEMO_INFO_TOPIC, end if label_time is None else label_time,
                           demo_info_message(info))
     return bag_path
+
+
+UNKNOWN = "unknown"
+"""DemoInfo.task and robot of a plain bag labelled without naming them."""
+
+
+def label_bag(path: str | PathLike[str], *, success: bool, failure_mode: str = "",
+              reward: float = math.nan, note: str = "", task: str = "", robot: str = "",
+              joints: tuple[str, ...] = (), demonstrator: str = "", stamp: float = 0.0
+              ) -> DemoInfoData:
+    """Add a label to a bag, or replace the one it has (:func:`rewrite_demo_info`).
+
+    A bag with a /lff/demo_info keeps its other fields unless given here; a plain bag (what
+    ``ros2 bag record /joint_states`` gives) gets a new DemoInfo: task and robot
+    :data:`UNKNOWN` unless given, every joint of its /joint_states unless ``joints`` names
+    them, kind "kinesthetic".
+
+    Returns
+    -------
+    DemoInfoData
+        the label written
+
+    Raises
+    ------
+    BagError, ValueError
+        the bag does not read, lacks a joint, or the label is invalid
+    """
+    bag = read_demo_bag(path)
+    fields = dict(labelled=True, success=success, failure_mode=failure_mode, reward=reward,
+                  stamp=stamp)
+    given = {"task": task, "robot": robot, "joints": tuple(joints), "demonstrator": demonstrator,
+             "note": note}
+    if bag.info is not None:
+        info = replace(bag.info, **fields, **{k: v for k, v in given.items() if v})
+    else:
+        info = DemoInfoData(task=task or UNKNOWN, robot=robot or UNKNOWN,
+                            joints=tuple(joints) or tuple(bag.joint_states.names),
+                            demonstrator=demonstrator, note=note, kind="kinesthetic", **fields)
+    rewrite_demo_info(bag.path, info)
+    return info
