@@ -22,6 +22,7 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile
 
 from lff_common.processes import ManagedProcess, ProcessGroup, ros2_run
+from lff_common.ros.calls import PeerError, call, node_identity
 
 LOG_TAIL_BYTES = 30_000
 _PROCS = pytest.StashKey[list]()
@@ -89,10 +90,7 @@ class RosHarness:
         /rosout publisher. A node killed in an earlier test can linger in this long-lived
         node's graph, and one stopping can still be listed while its successor starts: tests
         follow a process's own node by its id, never by name alone."""
-        full = name if name.startswith("/") else f"/{name}"
-        return {tuple(info.endpoint_gid) for info in
-                self.node.get_publishers_info_by_topic("/rosout")
-                if f"{info.node_namespace.rstrip('/')}/{info.node_name}" == full}
+        return set(node_identity(self.node, name))
 
     def wait_for_node(self, name: str, timeout: float = 30.0) -> None:
         """Wait until a node called ``name`` (e.g. "/learner") is in the graph."""
@@ -108,30 +106,16 @@ class RosHarness:
 
     def call(self, client: Any, request: Any, timeout: float = 30.0,
              resend_after: float | None = 5.0) -> Any:
-        """Call and wait for the first reply.
+        """Call and wait for the first reply (:func:`lff_common.ros.calls.call`).
 
         ``resend_after`` [s]: send the request again when no reply came by then (doubling);
-        None sends it once. Fast DDS loses a request sent before the server has discovered a
-        client created a moment ago (its volatile reader skips what a writer it did not know
-        yet sent), and a reply the server cannot match within 100 ms ("failed to send response
-        (timeout)"), so a first call can go unanswered. Every service here answers in well
-        under 5 s, so a resend only repeats a call that was lost; pass None where serving a
-        request twice would matter even then."""
-        deadline = time.monotonic() + timeout
-        done = threading.Event()
-        futures = []
-        wait = resend_after or timeout
-        while True:
-            future = client.call_async(request)
-            future.add_done_callback(lambda _f: done.set())
-            futures.append(future)
-            if done.wait(max(min(wait, deadline - time.monotonic()), 0.0)):
-                return next(f for f in futures if f.done()).result()
-            if time.monotonic() >= deadline:
-                for f in futures:
-                    client.remove_pending_request(f)
-                raise TimeoutError(f"no reply from {client.srv_name} in {timeout} s")
-            wait *= 2
+        None sends it once. Every service here answers in well under 5 s, so a resend only
+        repeats a call that was lost; pass None where serving a request twice would matter
+        even then. TimeoutError when no reply comes."""
+        try:
+            return call(client, request, timeout, resend_after=resend_after)
+        except PeerError as exc:
+            raise TimeoutError(str(exc)) from None
 
     def subscribe(self, msg_type: Any, topic: str, qos: QoSProfile | int = 10,
                   wait_for_publishers: int = 0, timeout: float = 30.0) -> Collector:

@@ -1,6 +1,8 @@
 """The learner node over DDS, started through `ros2 run`: fit from bags, queries that equal the
 library's, streaming, updates, checkpoints and resume, and every bad input of the issue."""
 import math
+import threading
+import time
 from pathlib import Path
 
 import numpy as np
@@ -274,3 +276,129 @@ def test_bad_input_gets_clear_errors_and_keeps_the_model(ros, launch, tmp_path, 
 
     assert query(ros, srv, [0.5, 0.3]).velocity.tolist() == good.velocity.tolist()
     assert launch.processes[-1].running()
+
+
+# -- nothing a peer sends can kill the learner or make it exceed the robot's limits ------------
+
+@pytest.mark.parametrize("method", ["dmm", "balanced", "mean"])
+def test_positions_far_from_the_demonstrations_are_refused_not_answered(ros, launch, tmp_path,
+                                                                       demo_bags, method):
+    srv = start_learner(launch, ros, tmp_path / "models", method=method)
+    assert fit(ros, srv, demo_bags, method=method).ok
+    for position in ([1e308, 0.3], [-1e200, 0.3], [10.0, 0.3], [0.5, 1e6]):
+        reply = query(ros, srv, position)
+        assert not reply.ok and reply.message.startswith("left_region"), reply.message
+    assert query(ros, srv, [0.5, 0.3]).ok  # and it still serves
+    # in a trial's stream a state like that ends the trial, with a zero command
+    commands, summaries, states = stream_endpoints(ros)
+    assert ros.call(srv["start"], Trigger.Request()).success
+    for i, position in enumerate(([0.5, 0.3], [1e200, 0.3], [0.5, 0.3])):
+        msg = JointState(name=JOINTS, position=position)
+        msg.header.stamp.nanosec = 2_000_000 * (i + 1)
+        states.publish(msg)
+    summary = summaries.wait_for(1)[-1]
+    assert summary.stop_reason.startswith("left_region") and summary.commands == 1
+    assert list(commands.wait_for(2)[-1].data) == [0.0, 0.0]
+    assert launch.processes[-1].running()
+
+
+def test_commands_stay_within_the_velocity_limits(ros, launch, tmp_path, demo_bags):
+    srv = start_learner(launch, ros, tmp_path / "models", velocity_limits=[0.4, 0.2])
+    assert fit(ros, srv, demo_bags).ok
+    commands, summaries, states = stream_endpoints(ros)
+    assert ros.call(srv["start"], Trigger.Request()).success
+    positions = np.linspace([0.05, 0.02], [1.0, 0.5], 30)
+    for i, position in enumerate(positions):
+        msg = JointState(name=JOINTS, position=position.tolist())
+        msg.header.stamp.nanosec = 2_000_000 * (i + 1)
+        states.publish(msg)
+        commands.wait_for(i + 1)
+    assert ros.call(srv["stop"], Trigger.Request()).success
+    sent = np.array([m.data for m in commands.wait_for(len(positions) + 1)])
+    assert (np.abs(sent[:, 0]) <= 0.4 + 1e-12).all() and (np.abs(sent[:, 1]) <= 0.2 + 1e-12).all()
+    summary = summaries.wait_for(1)[-1]
+    assert summary.peak_limit_fraction > 1.0 and summary.bounded_commands > 0
+    one = query(ros, srv, [0.5, 0.3])
+    assert one.ok and abs(one.velocity[0]) <= 0.4 + 1e-12 and abs(one.velocity[1]) <= 0.2 + 1e-12
+
+
+@pytest.mark.parametrize("fields, words", [
+    (dict(k_max=2 ** 32 - 1), "k_max must be <= 20"),
+    (dict(restarts=100), "restarts must be <= 20"),
+    (dict(k_min=5, k_max=3), "k_min <= k_max"),
+])
+def test_fit_requests_beyond_the_documented_bounds_are_refused(ros, launch, tmp_path,
+                                                               demo_bags, fields, words):
+    srv = start_learner(launch, ros, tmp_path / "models")
+    reply = fit(ros, srv, demo_bags, **fields)
+    assert not reply.ok and words in reply.message, reply.message
+    assert reply.result == FitModel.Response.RESULT_REFUSED
+    assert launch.processes[-1].running()
+
+
+def test_a_long_fit_stalls_neither_the_stream_nor_queries(ros, launch, tmp_path, demo_bags):
+    srv = start_learner(launch, ros, tmp_path / "models")
+    assert fit(ros, srv, demo_bags).ok
+    commands, summaries, states = stream_endpoints(ros)
+    long_fit = {}
+    worker = threading.Thread(target=lambda: long_fit.update(reply=fit(
+        ros, srv, demo_bags, k_min=18, k_max=20, restarts=20)), daemon=True)
+    worker.start()
+    time.sleep(0.5)  # let the fit get going (the assertions below do not depend on it)
+    assert ros.call(srv["start"], Trigger.Request()).success
+    delays = []
+    for i in range(40):
+        msg = JointState(name=JOINTS, position=[0.3 + 0.01 * i, 0.15])
+        msg.header.stamp.nanosec = 2_000_000 * (i + 1)
+        sent = time.monotonic()
+        states.publish(msg)
+        commands.wait_for(i + 1, timeout=10.0)
+        delays.append(time.monotonic() - sent)
+    t0 = time.monotonic()
+    assert query(ros, srv, [0.5, 0.3]).ok
+    query_time = time.monotonic() - t0
+    assert ros.call(srv["stop"], Trigger.Request()).success
+    # the fit (seconds of EM) was still running through all of it
+    still_fitting = worker.is_alive()
+    worker.join(120)
+    assert still_fitting and long_fit["reply"].ok, long_fit
+    # a single-threaded learner answered none of it before the fit had finished
+    assert max(delays) < 1.0 and query_time < 1.0, (max(delays), query_time)
+
+
+def test_queries_of_two_callers_do_not_share_a_warm_start(ros, launch, tmp_path, demo_bags):
+    srv = start_learner(launch, ros, tmp_path / "models", first_step="random")
+    assert fit(ros, srv, demo_bags).ok
+    path = np.linspace([0.1, 0.05], [0.9, 0.45], 12)
+
+    def walk(interleave=None):
+        previous, answers = [], []
+        for k, position in enumerate(path):
+            if interleave is not None:  # another caller's query in between
+                interleave(k)
+            reply = query(ros, srv, position, previous)
+            assert reply.ok, reply.message
+            previous = list(reply.velocity)
+            answers.append(previous)
+        return np.array(answers)
+
+    alone = walk()
+    other = query(ros, srv, [0.7, 0.4])
+    beside = walk(lambda k: query(ros, srv, [0.7 - 0.02 * k, 0.4], list(other.velocity)))
+    np.testing.assert_array_equal(alone, beside)
+
+
+def test_a_state_clock_going_back_ends_the_stream(ros, launch, tmp_path, demo_bags):
+    # a sim restarted mid-trial starts its clock at zero: its states are not this trial's, and
+    # the stream must not drive the new sim through a ghost trial
+    srv = start_learner(launch, ros, tmp_path / "models")
+    assert fit(ros, srv, demo_bags).ok
+    commands, summaries, states = stream_endpoints(ros)
+    assert ros.call(srv["start"], Trigger.Request()).success
+    for i, (sec, nanosec) in enumerate(((10, 0), (10, 2_000_000), (0, 2_000_000))):
+        msg = JointState(name=JOINTS, position=[0.3 + 0.01 * i, 0.15])
+        msg.header.stamp.sec, msg.header.stamp.nanosec = sec, nanosec
+        states.publish(msg)
+    summary = summaries.wait_for(1)[-1]
+    assert "clock went back" in summary.stop_reason and summary.commands == 2
+    assert list(commands.wait_for(3)[-1].data) == [0.0, 0.0]

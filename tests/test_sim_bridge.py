@@ -65,6 +65,11 @@ class Arrivals:
         with self._cond:
             return [m for _, m in self.items]
 
+    def arrived_since(self, since: float, predicate) -> bool:
+        """Whether a message matching ``predicate`` arrived after monotonic time ``since``."""
+        with self._cond:
+            return any(t > since and predicate(m) for t, m in self.items)
+
     def wait_for(self, predicate, timeout: float, what: str) -> list:
         """Wait until ``predicate(messages)``; returns the messages."""
         with self._cond:
@@ -123,12 +128,27 @@ class SimClient:
                                     f"a state after {newer_than} ns")
         return msgs[-1]
 
-    def step(self, command) -> JointState:
-        """Answer the newest unanswered state with ``command``; returns the next state."""
+    def step(self, command, timeout: float = 10.0) -> JointState:
+        """Answer the newest unanswered state with ``command``; returns the next state.
+
+        As any lockstep client must: a sim that publishes the answered state again did not
+        hear the command (a best-effort reader not matched yet loses the first one), so the
+        command goes again."""
         state = self.latest(self.answered)
         self.answered = stamp_ns(state)
-        self.commands.publish(Float64MultiArray(data=[float(v) for v in command]))
-        return self.latest(self.answered)
+        message = Float64MultiArray(data=[float(v) for v in command])
+        deadline = time.monotonic() + timeout
+        sent = time.monotonic()
+        self.commands.publish(message)
+        while True:
+            try:
+                return self.latest(self.answered, timeout=0.1)
+            except TimeoutError:
+                if time.monotonic() > deadline:
+                    raise
+            if self.states.arrived_since(sent, lambda m: stamp_ns(m) == self.answered):
+                sent = time.monotonic()
+                self.commands.publish(message)
 
     def run(self, commands) -> list[JointState]:
         return [self.step(c) for c in commands]
@@ -481,3 +501,14 @@ def test_bridge_task_change_reloads_the_scene_and_its_controlled_joints(bridge):
     assert b.states[-1][0] == stamp + PERIOD_NS
     with pytest.raises(ValueError, match="task: unknown task"):
         b.reset("no_such_task", 0, [], 2)
+
+
+@pytest.mark.parametrize("robot, task", [("ur5", "(none)"), ("nao", "nao_basket"),
+                                         ("wam", "flipup")])
+def test_the_default_task_follows_the_robot(ros, launch, robot, task):
+    # -p robot:=ur5 alone used to fail ("'flipup' is a task for 'wam'")
+    name = f"sim_default_{robot}"
+    proc = launch.run("lff_sim_bridge", "sim", name=name, params={"robot": robot},
+                      remaps={"__node": name, "/joint_states": f"/{name}/joint_states",
+                              "/clock": f"/{name}/clock"}, wait_node=name)
+    assert proc.wait_for_output(f"{robot} with task {task}", 20.0), proc.log_text()

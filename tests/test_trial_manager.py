@@ -1,14 +1,17 @@
 """The trial manager over DDS with the real sim bridge and learner processes: labelled sessions,
 the baseline that keeps failing, resuming after a node is killed, and bad labels."""
 import math
+import shutil
+import signal
 import threading
+import time
 
 import numpy as np
 import pytest
 
 from lff_msgs.action import RunSession
 from lff_msgs.msg import TrialOutcome
-from lff_msgs.srv import LabelTrial
+from lff_msgs.srv import FitModel, LabelTrial, QueryVelocity
 from lff_common import interfaces
 from lff_common.ros.qos import profile
 from lff_common.ros.goals import GoalSender
@@ -164,6 +167,15 @@ def test_restarted_manager_continues_the_session(ros, launch, tmp_path, flipup_d
     assert not refused.success and "holds another session" in refused.message
 
 
+def query_load(ros, stop):
+    client = ros.client(QueryVelocity, "/learner/query_velocity")
+    while not stop.is_set():
+        try:
+            ros.call(client, QueryVelocity.Request(position=[1.5], previous=[]), timeout=5.0)
+        except TimeoutError:
+            pass  # an answer lost under load: the load goes on
+
+
 # The same session in process (lff_learner.inprocess, what bench/bench_sessions.py and the
 # experiments run) and over DDS: the same trials. Seed 1 succeeds at trial 4, seed 5 at trial 3.
 @pytest.mark.parametrize("seed, first_success", [(1, 4), (5, 3)])
@@ -174,7 +186,18 @@ def test_auto_labelled_dmm_session_is_the_in_process_session(ros, launch, tmp_pa
     session = Session(ros)
     assert session.send(**dict(goal(flipup_demo_bags, tmp_path / "s", max_trials=20),
                                seed=seed)).accepted
-    result = session.result(timeout=600)
+    # two clients query the learner all along: streaming never waits on them
+    stop = threading.Event()
+    load = [threading.Thread(target=query_load, args=(ros, stop), daemon=True)
+            for _ in range(2)]
+    for thread in load:
+        thread.start()
+    try:
+        result = session.result(timeout=600)
+    finally:
+        stop.set()
+        for thread in load:
+            thread.join(30)
     assert result.status == RunSession.Result.STATUS_SUCCEEDED, result.message
     assert result.first_success == first_success
     assert (tmp_path / "s" / "session.png").is_file()
@@ -239,3 +262,43 @@ def test_autostart_exit_status_says_how_the_session_ended(ros, launch, tmp_path,
                                  "session_dir": str(tmp_path / "s"), **params})
     ros.wait_until(lambda: not manager.running(), 120.0, "the session to end")
     assert manager.poll() == status, manager.log_text()
+
+
+def test_a_learner_that_cannot_store_its_model_ends_the_session_without_spending_trials(
+        ros, launch, tmp_path, flipup_demo_bags):
+    start_nodes(launch, tmp_path / "s", method="mean")
+    model_dir = SessionDirectory(tmp_path / "s").model_dir
+    fit = ros.client(FitModel, "/learner/fit")
+    assert ros.call(fit, FitModel.Request(bag_paths=flipup_demo_bags, method="mean",
+                                          seed=1)).ok
+    shutil.rmtree(model_dir)
+    model_dir.write_text("the disk went away")  # every checkpoint write fails from now on
+    session = Session(ros)
+    assert session.send(**goal(flipup_demo_bags, tmp_path / "s", method="mean",
+                               max_trials=6)).accepted
+    result = session.result()
+    assert result.status == RunSession.Result.STATUS_FAILED, result.message
+    assert "cannot store its model" in result.message and result.trials == 1
+
+
+def test_a_learner_restarted_at_once_costs_the_session_no_long_wait(ros, launch, tmp_path,
+                                                                    flipup_demo_bags):
+    start_nodes(launch, tmp_path / "s", method="mean")
+    outcomes = ros.subscribe(TrialOutcome, "/trial_manager/trial_outcome",
+                             wait_for_publishers=1)
+    session = Session(ros)
+    assert session.send(**goal(flipup_demo_bags, tmp_path / "s", method="mean",
+                               max_trials=4)).accepted
+    outcomes.wait_for(1, timeout=120)
+    learner = next(p for p in launch.processes if p.name == "learner")
+    learner.signal_group(signal.SIGKILL)  # and at once a new one, before the graph forgets it
+    learner.popen.wait(10)
+    launch.run("lff_learner", "learner", name="learner_again",
+               params={"method": "mean", "seed": 1,
+                       "model_dir": str(SessionDirectory(tmp_path / "s").model_dir)})
+    restarted = time.monotonic()
+    result = session.result()
+    assert result.trials == 4 and result.status == RunSession.Result.STATUS_NO_SUCCESS
+    # a call lost with the old learner used to wait out its 30 s timeout
+    assert time.monotonic() - restarted < 25.0
+    assert [r.trial_id for r in SessionDirectory(tmp_path / "s").completed()] == [1, 2, 3, 4]

@@ -11,13 +11,27 @@ from __future__ import annotations
 
 import threading
 import time
-from typing import Any, Callable
+from typing import Any, Callable, Hashable
 
 GRAPH_POLL = 0.05
 """How often the ROS graph is looked at while waiting for a peer [s]."""
 GONE_AFTER = 1.5
 """A server absent from the graph this long while a call waits has gone [s]: Fast DDS's graph
 can miss a live node for a moment under load, and a killed one leaves it within its 3 s lease."""
+
+
+IDENTITY_POLL = 0.25
+"""How often a waiting call looks at its server node's identity [s]."""
+
+
+def node_identity(node: Any, name: str) -> frozenset:
+    """Who the node called ``name`` (e.g. "/learner") is now: the GIDs of its /rosout
+    publishers in ``node``'s view of the graph. A restarted node has a new one (while the old
+    one may linger for its lease); empty when no node of that name is there."""
+    full = name if name.startswith("/") else f"/{name}"
+    return frozenset(tuple(info.endpoint_gid) for info in
+                     node.get_publishers_info_by_topic("/rosout")
+                     if f"{info.node_namespace.rstrip('/')}/{info.node_name}" == full)
 
 
 class PeerError(RuntimeError):
@@ -35,7 +49,8 @@ def stamp_ns(stamp: Any) -> int:
 
 def call(client: Any, request: Any, timeout: float, *, wait_for_service: float | None = None,
          resend_after: float | None = None,
-         cancelled: Callable[[], bool] | None = None) -> Any:
+         cancelled: Callable[[], bool] | None = None,
+         server: Callable[[], Hashable] | None = None) -> Any:
     """Call a service once it is available and wait for the reply.
 
     The client's node must be spun by an executor in another thread.
@@ -49,12 +64,15 @@ def call(client: Any, request: Any, timeout: float, *, wait_for_service: float |
     resend_after : send the request again after this many seconds without a reply, doubling
         (only for requests that may be served twice); None sends it once
     cancelled : polled while waiting; True abandons the call with :class:`Cancelled`
+    server : the identity of the server's node now (:func:`node_identity`); when it changes
+        while the call waits, the node was restarted and the call is abandoned at once (the new
+        node never got the request; the caller decides whether sending it again is safe)
 
     Raises
     ------
     PeerError
         the service does not appear, its server goes away while the call waits (absent for
-        :data:`GONE_AFTER`), or no reply comes in time
+        :data:`GONE_AFTER`) or is restarted, or no reply comes in time
     """
     name = client.srv_name
     appear = timeout if wait_for_service is None else wait_for_service
@@ -68,11 +86,13 @@ def call(client: Any, request: Any, timeout: float, *, wait_for_service: float |
         future.add_done_callback(lambda _f: done.set())
         futures.append(future)
 
+    first = server() if server is not None else None
     send()
     now = time.monotonic()
     deadline = now + timeout
     resend_at = now + resend_after if resend_after else None
     absent_since = None
+    looked = now
     try:
         while not done.wait(GRAPH_POLL):
             now = time.monotonic()
@@ -86,6 +106,10 @@ def call(client: Any, request: Any, timeout: float, *, wait_for_service: float |
                 absent_since = now
             elif now - absent_since >= GONE_AFTER:
                 raise PeerError(f"no reply from {name}: the server went away")
+            if first and now - looked > IDENTITY_POLL:
+                looked = now
+                if server() != first:
+                    raise PeerError(f"no reply from {name}: its node was restarted")
             if resend_at is not None and now >= resend_at:
                 resend_after *= 2
                 resend_at = now + resend_after

@@ -27,7 +27,7 @@ from lff_common.bags import (DEMO_INFO_TOPIC, DEMO_INFO_TYPE, FLOAT64_MULTI_ARRA
                              QOS_SENSOR_DATA, TRIAL_OUTCOME_TOPIC, TRIAL_OUTCOME_TYPE,
                              BagRecorder, DemoInfoData, TrialOutcomeData, demo_info_message,
                              header_stamp_ns, trial_outcome_message)
-from lff_common.ros.calls import GONE_AFTER, GRAPH_POLL, PeerError, call
+from lff_common.ros.calls import GONE_AFTER, GRAPH_POLL, PeerError, call, node_identity
 from lff_common.ros.qos import profile
 from lff_common.ros.startup import spin_in_thread
 from lff_learner.runner import (Label, SessionError, TrialLost, Unmergeable, Verdict)
@@ -120,10 +120,13 @@ class SessionIo:
 
     def call(self, client: Any, request: Any, timeout: float = 30.0) -> Any:
         """A service call from the session thread; TrialLost when the server is missing,
-        goes away or does not answer (the session waits for it and runs the trial again)."""
+        goes away, is restarted or does not answer (the session waits for it, brings the
+        learner up to date and runs the trial again)."""
+        owner = self.sim_name if client is self.reset else self.learner_name
         try:
             return call(client, request, timeout, wait_for_service=self.config.node_timeout,
-                        cancelled=self.cancelled)
+                        cancelled=self.cancelled,
+                        server=lambda: node_identity(self.node, owner))
         except PeerError as exc:
             raise TrialLost(str(exc)) from None
 
