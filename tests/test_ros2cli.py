@@ -334,7 +334,7 @@ def test_interface_show_no_comments_keeps_only_declarations():
 
 def test_interface_show_service_has_request_and_response():
     assert show("lff_msgs/srv/QueryVelocity", "--no-comments") == [
-        "float64[] position", "bool reset", "---", "bool ok", "string message",
+        "float64[] position", "float64[] previous", "---", "bool ok", "string message",
         "float64[] velocity", "float64[] mean_velocity", "float64 exploration",
         "uint32 iterations"]
     source = (MSG_SRC / "srv" / "QueryVelocity.srv").read_text().splitlines()
@@ -344,7 +344,7 @@ def test_interface_show_service_has_request_and_response():
 def test_interface_show_action_has_goal_result_and_feedback():
     lines = show("lff_msgs/action/RunSession", "--no-comments")
     assert lines.count("---") == 2
-    assert lines[0] == "string task" and lines[-1] == "float64 peak_speed"
+    assert lines[0] == "string task" and lines[-1] == "string stop_reason"
 
 
 @pytest.mark.parametrize("name", ["no_such_pkg/msg/Thing", "lff_msgs/msg/NoSuchThing",

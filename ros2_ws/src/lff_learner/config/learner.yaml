@@ -48,6 +48,15 @@
     demo_bags: []
     # fit at start-up weighting each point by its demonstration's reward ([GB12] Sect. 4.3)
     reward_weighted: false
+    # robot whose model file gives the joints' position and velocity limits (wam, ur5, baxter, nao);
+    # empty: the first demonstration's DemoInfo.robot
+    robot: ""
+    # velocity limits of the joints, `joints` order, for a robot without a model here; empty: the
+    # robot model's [rad/s]
+    velocity_limits: []
+    # how far a state may leave the demonstrated range of a joint before a trial ends (left_region)
+    # or a query is refused, as a fraction of that range (at least 0.05 rad)
+    region_margin: 0.5
     # checkpoint directory: every fit and update is saved here; the newest is resumed at start-up;
     # empty: no checkpoints
     model_dir: ~/.ros/lff_learner/models

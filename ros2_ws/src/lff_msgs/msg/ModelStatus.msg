@@ -16,3 +16,5 @@ string checkpoint          # path of the checkpoint file holding this model; emp
 float64 max_trial_duration # 1.5 x the longest demonstrated motion (s): when a trial should stop ([GB11]); NaN when not fitted
 bool reward_weighted       # the points are weighted by their trajectory's reward; updates need a reward
 string[] merged_bags       # the bags behind the model: demonstrations fitted, then trials merged, in order
+uint64 answered_states     # joint states answered with a command during trials, since the learner started
+uint64 dropped_states      # joint states of trials that never reached the learner's stream (gaps in their publisher's sequence numbers), since it started

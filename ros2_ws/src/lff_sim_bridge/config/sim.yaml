@@ -6,8 +6,9 @@
   ros__parameters:
     # robot model (one of: wam, ur5, baxter, nao)
     robot: wam
-    # task scene (a registered task name); empty: the robot alone
-    task: flipup
+    # task scene (a registered task name); empty: the robot's default (wam flipup, nao nao_basket,
+    # the others none); none: the robot alone
+    task: ""
     # lockstep (one control period per command) | realtime (steps at wall-clock rate with the latest
     # command) (one of: lockstep, realtime)
     mode: lockstep

@@ -71,6 +71,9 @@ class LearnerNode(Node):
             Float64MultiArray, config.command_topic, profile(interfaces.SENSOR_DATA))
         self.stream_node.create_subscription(JointState, config.state_topic, self._on_state,
                                              profile(interfaces.SENSOR_DATA))
+        self._sequence: int | None = None  # the last state's publication sequence number
+        self._trial_dropped = 0
+        self._answered = self._dropped = 0
         models, serving = MutuallyExclusiveCallbackGroup(), MutuallyExclusiveCallbackGroup()
         self.create_service(FitModel, "~/fit", self._on_fit, callback_group=models)
         self.create_service(UpdateModel, "~/update", self._on_update, callback_group=models)
@@ -100,7 +103,8 @@ class LearnerNode(Node):
                              total_weight=s.total_weight, log_likelihood=s.log_likelihood,
                              bic=s.bic, n_updates=s.n_updates, message=s.message,
                              checkpoint=s.checkpoint, max_trial_duration=s.max_trial_duration,
-                             reward_weighted=s.reward_weighted, merged_bags=list(s.sources))
+                             reward_weighted=s.reward_weighted, merged_bags=list(s.sources),
+                             answered_states=self._answered, dropped_states=self._dropped)
         status.header.stamp = self.get_clock().now().to_msg()
         return status
 
@@ -171,10 +175,17 @@ class LearnerNode(Node):
 
     # -- the 500 Hz path -----------------------------------------------------------------------
 
-    def _on_state(self, msg: JointState) -> None:
+    def _on_state(self, msg: JointState, info: dict) -> None:
         server = self.server
         if server.stream is None or not server.config.stream:
+            self._sequence = None
             return  # between trials: no lock, nothing to do
+        # A gap in the publisher's sequence numbers is states DDS dropped before this
+        # callback saw them (a full queue): they got no command and are counted.
+        sequence = info.get("publication_sequence_number")
+        if sequence is not None and self._sequence is not None and sequence > self._sequence:
+            self._trial_dropped += sequence - self._sequence - 1
+        self._sequence = sequence
         with server.lock:
             stream = server.stream
             if stream is None or stream.ended is not None:
@@ -187,6 +198,7 @@ class LearnerNode(Node):
                 command.frombytes(velocity.tobytes())
                 self._command.data = command
                 self._command_pub.publish(self._command)
+                self._answered += 1
             if stream.ended is not None:
                 self._end_stream(stream.summary)
                 self.get_logger().info(f"trial stream ended: {stream.ended}")
@@ -197,8 +209,11 @@ class LearnerNode(Node):
         model = self.server.model
         self._command.data = array("d", bytes(8 * model.n_dims))
         self._command_pub.publish(self._command)
+        dropped, self._trial_dropped = self._trial_dropped, 0
+        self._dropped += dropped
         msg = TrialSummary(commands=summary.commands, skipped_states=summary.skipped_states,
-                           stop_reason=summary.stop_reason, duration=summary.duration,
+                           dropped_states=dropped, stop_reason=summary.stop_reason,
+                           duration=summary.duration,
                            mean_exploration=summary.mean_exploration,
                            max_exploration=summary.max_exploration,
                            mean_iterations=summary.mean_iterations,
@@ -209,6 +224,7 @@ class LearnerNode(Node):
                            resent_commands=summary.resent_commands)
         msg.header.stamp = self.get_clock().now().to_msg()
         self._summary_pub.publish(msg)
+        self._publish_status(f"trial ended: {summary.stop_reason}")
 
     def _skip(self, describe: Callable[[], str]) -> None:
         """A joint state that got no command: logged at most every 2 s."""
