@@ -1,25 +1,30 @@
 #!/usr/bin/env python3
-"""Round-trip latency of the learner node's 500 Hz stream, against a trivial echo node.
+"""Round-trip latency of the learner node's stream at 500 Hz and 1 kHz, against a trivial echo
+node, with fits and queries running beside the stream.
 
 Usage (after ``source env.sh``)::
 
-    python bench/bench_learner_latency.py              # echo, learner D=1, learner D=7; 10 s each
-    python bench/bench_learner_latency.py --seconds 5
+    python bench/bench_learner_latency.py                  # 500 Hz and 1 kHz, 10 s per case
+    python bench/bench_learner_latency.py --rates 1000 --seconds 5 --no-load
 
-A separate process (the pinger) publishes sensor_msgs/JointState on /joint_states at 500 Hz
+A separate process (the pinger) publishes sensor_msgs/JointState on /joint_states at the rate
 (absolute deadlines) and timestamps each std_msgs/Float64MultiArray reply on
-/velocity_controller/commands. Measured in one run, one after the other:
+/velocity_controller/commands. Measured one after the other, at each rate:
 
 (a) the echo node, a node that copies the positions to the command topic: the floor that rclpy
     and DDS set on this machine (replies carry the sequence number, so matching is exact);
 (b) the learner node streaming DMM velocities, K = 8, from a model fitted on
     - D = 1: the shipped FlipUp demonstrations (bags/flipup/), states replayed from them;
-    - D = 7: two synthetic 7-joint WAM demonstrations (too little / too much), written to bags.
-    Learner replies are matched to states in order (one reply per state, single-threaded node).
+    - D = 7: two synthetic 7-joint WAM demonstrations (too little / too much), written to bags;
+    with the load (unless --no-load): a third process starts a long fit (K 18-20 x 20
+    restarts, seconds of EM) just before the trial and runs two clients of ~/query_velocity at
+    about 100 Hz each all through the measurement.
+    Learner replies are matched to states in order (one reply per state).
 
-Printed per case: replies, drops (states without a reply), p50 / p99 / max round trip [ms], and
-the ratio learner/echo of p50 and p99. Targets: no drops, learner p99 within 1.5 x the echo's
-p99 and under 2 ms. The machine is shared: compare numbers from the same run.
+Printed per case: replies, drops (states without a reply, as the pinger counts them, and as the
+learner's ~/status counts them from its publisher's sequence numbers), p50 / p99 / max round trip
+[ms], and the ratio learner/echo of p50 and p99. Targets: no drops, learner p99 within 1.25 x the
+echo's p99. The machine is shared: compare numbers from the same run.
 """
 from __future__ import annotations
 
@@ -35,7 +40,6 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
-RATE = 500.0
 WAM_JOINTS = ["wam/base_yaw_joint", "wam/shoulder_pitch_joint", "wam/shoulder_yaw_joint",
               "wam/elbow_pitch_joint", "wam/wrist_yaw_joint", "wam/wrist_pitch_joint",
               "wam/palm_yaw_joint"]
@@ -70,8 +74,8 @@ def run_echo() -> None:
 
 
 def run_pinger(joints: list[str], states_file: str, seconds: float, result_file: str,
-               start_trial: bool) -> None:
-    """Publish states at 500 Hz, record when each reply arrives."""
+               start_trial: bool, rate: float) -> None:
+    """Publish states at ``rate``, record when each reply arrives."""
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import qos_profile_sensor_data
@@ -106,23 +110,90 @@ def run_pinger(joints: list[str], states_file: str, seconds: float, result_file:
     time.sleep(0.5)  # let discovery settle on both sides before timing starts
     replies.clear()
     msg = JointState(name=joints)
-    n = int(seconds * RATE)
+    n = int(seconds * rate)
+    period_ns = round(1e9 / rate)
     sent = np.empty(n)
     t0 = time.perf_counter() + 0.01
     for i in range(n):
-        target = t0 + i / RATE
+        target = t0 + i / rate
         while (now := time.perf_counter()) < target:
             if target - now > 0.0003:
                 time.sleep(target - now - 0.0002)
         state = states[i % len(states)]
         msg.position = [float(i), *state[1:]] if not start_trial else state.tolist()
-        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(i * 2_000_000, 1_000_000_000)
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod((i + 1) * period_ns,
+                                                                1_000_000_000)
         sent[i] = time.perf_counter()
         pub.publish(msg)
     time.sleep(0.2)
     arrivals = list(replies)
+    counted = None
+    if start_trial:  # what the learner itself counted, in its status after the trial
+        from lff_msgs.msg import ModelStatus
+        from lff_common import interfaces
+        from lff_common.ros.qos import profile
+        statuses = []
+        node.create_subscription(ModelStatus, "/learner/status", statuses.append,
+                                 profile(interfaces.STATUS_QOS))
+        stop = node.create_client(Trigger, "/learner/stop_trial")
+        done = threading.Event()
+        stop.call_async(Trigger.Request()).add_done_callback(lambda _f: done.set())
+        done.wait(30)
+        deadline = time.monotonic() + 10
+        while time.monotonic() < deadline and not any("trial ended" in s.message
+                                                      for s in statuses):
+            time.sleep(0.05)
+        counted = next((s.dropped_states for s in reversed(statuses)
+                        if "trial ended" in s.message), None)
     rclpy.try_shutdown()
-    Path(result_file).write_text(json.dumps({"sent": sent.tolist(), "replies": arrivals}))
+    Path(result_file).write_text(json.dumps({"sent": sent.tolist(), "replies": arrivals,
+                                             "learner_dropped": counted}))
+
+
+def run_load(bags: list[str], seconds: float) -> None:
+    """What runs beside the stream: a long fit started just before the trial, and two
+    ~/query_velocity clients at about 100 Hz each."""
+    import rclpy
+    from rclpy.executors import MultiThreadedExecutor
+
+    from lff_common.ros.calls import PeerError, call
+    from lff_msgs.srv import FitModel, QueryVelocity
+
+    rclpy.init()
+    node = rclpy.create_node("load")
+    executor = MultiThreadedExecutor(num_threads=3)
+    executor.add_node(node)
+    threading.Thread(target=executor.spin, daemon=True).start()
+    fit = node.create_client(FitModel, "/learner/fit")
+    end = time.monotonic() + seconds + 5.0
+
+    def long_fit() -> None:
+        try:
+            call(fit, FitModel.Request(bag_paths=bags, k_min=18, k_max=20, restarts=20),
+                 seconds + 120.0)
+        except PeerError:
+            pass
+
+    def queries(k: int) -> None:
+        client = node.create_client(QueryVelocity, "/learner/query_velocity")
+        client.wait_for_service(timeout_sec=30)
+        while time.monotonic() < end:
+            try:
+                call(client, QueryVelocity.Request(position=[0.0], previous=[]), 1.0)
+            except PeerError:
+                pass
+            time.sleep(0.01)
+
+    kinds = os.environ.get("LFF_BENCH_LOAD", "fit,queries").split(",")  # for a breakdown
+    threads = ([threading.Thread(target=long_fit, daemon=True)] if "fit" in kinds else []) + \
+        [threading.Thread(target=queries, args=(k,), daemon=True) for k in range(2)
+         if "queries" in kinds]
+    for thread in threads:
+        thread.start()
+    print("load running", flush=True)
+    while time.monotonic() < end:
+        time.sleep(0.1)
+    rclpy.try_shutdown()
 
 
 # -- orchestration -----------------------------------------------------------------------------
@@ -144,7 +215,7 @@ def round_trips(result: dict, exact: bool) -> tuple[np.ndarray, int]:
 def synthetic_wam_bags(directory: Path) -> list[str]:
     from lff_common.bags import DemoInfoData, JointStates, write_demo_bag
 
-    t = np.arange(0.0, 2.0, 1.0 / RATE)
+    t = np.arange(0.0, 2.0, 1.0 / 500.0)
     paths = []
     for amplitude, mode in ((0.8, "too_little"), (1.2, "too_much")):
         s = np.clip((t - 0.2) / 1.5, 0.0, 1.0)
@@ -166,13 +237,16 @@ def replay_states(bags: list[str], joints: list[str] | None) -> tuple[np.ndarray
     return np.vstack([d.positions for d in demos]), list(joints)
 
 
-def measure(case: str, group, workdir: Path, seconds: float, joints: list[str],
-            states: np.ndarray, learner_params: dict | None) -> tuple[np.ndarray, int]:
+def measure(case: str, group, workdir: Path, seconds: float, rate: float, joints: list[str],
+            states: np.ndarray, learner_params: dict | None, load: bool
+            ) -> tuple[np.ndarray, int, int | None]:
+    """Round trips [ms], the pinger's drops and the learner's own count of drops."""
     from lff_common.processes import ros2_run
 
     states_file = workdir / f"{case}_states.npy"
     np.save(states_file, states)
     result_file = workdir / f"{case}.json"
+    loader = None
     if learner_params is None:
         node = group.start(f"{case}_echo", [sys.executable, __file__, "--role", "echo"])
     else:
@@ -180,22 +254,37 @@ def measure(case: str, group, workdir: Path, seconds: float, joints: list[str],
                                                        learner_params))
         if not node.wait_for_output("fitted", 120):
             raise SystemExit(f"{case}: the learner did not fit:\n{node.log_text()}")
+        if load:
+            loader = group.start(f"{case}_load", [
+                sys.executable, __file__, "--role", "load", "--seconds", str(seconds),
+                "--bags", json.dumps(list(learner_params["demo_bags"]))])
+            if not loader.wait_for_output("load running", 60):
+                raise SystemExit(f"{case}: the load did not start:\n{loader.log_text()}")
+            time.sleep(1.0)  # the long fit is under way before the trial starts
     pinger = group.start(f"{case}_pinger", [
         sys.executable, __file__, "--role", "pinger", "--joints", json.dumps(joints),
         "--states", str(states_file), "--seconds", str(seconds), "--result", str(result_file),
-        *([] if learner_params is None else ["--start-trial"])])
+        "--rate", str(rate), *([] if learner_params is None else ["--start-trial"])])
     pinger.popen.wait(seconds + 120)
+    if loader is not None:
+        loader.stop()
     node.stop()
     if not result_file.exists():
         raise SystemExit(f"{case}: the pinger wrote no result:\n{pinger.log_text()}")
-    return round_trips(json.loads(result_file.read_text()), exact=learner_params is None)
+    result = json.loads(result_file.read_text())
+    rtt, drops = round_trips(result, exact=learner_params is None)
+    return rtt, drops, result.get("learner_dropped")
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--role", choices=["bench", "echo", "pinger"], default="bench")
+    ap.add_argument("--role", choices=["bench", "echo", "pinger", "load"], default="bench")
     ap.add_argument("--seconds", type=float, default=10.0)
+    ap.add_argument("--rates", type=float, nargs="+", default=[500.0, 1000.0])
+    ap.add_argument("--rate", type=float, default=500.0)
+    ap.add_argument("--no-load", action="store_true", help="nothing beside the stream")
     ap.add_argument("--joints", default="[]")
+    ap.add_argument("--bags", default="[]")
     ap.add_argument("--states")
     ap.add_argument("--result")
     ap.add_argument("--start-trial", action="store_true")
@@ -206,13 +295,15 @@ def main() -> None:
         return run_echo()
     if args.role == "pinger":
         return run_pinger(json.loads(args.joints), args.states, args.seconds, args.result,
-                          args.start_trial)
+                          args.start_trial, args.rate)
+    if args.role == "load":
+        return run_load(json.loads(args.bags), args.seconds)
 
     from lff_common.processes import ProcessGroup
 
     os.environ.setdefault("ROS_DOMAIN_ID", str(np.random.default_rng().integers(1, 100)))
     with tempfile.TemporaryDirectory() as tmp, ProcessGroup(log_dir=Path(tmp) / "logs") as group:
-        workdir = Path(tmp)
+        workdir = Path(os.environ.get("LFF_BENCH_DIR", tmp))
         flipup = args.flipup_bags
         if not flipup:
             raise SystemExit("no FlipUp demonstrations in bags/flipup/: give --flipup-bags")
@@ -223,28 +314,34 @@ def main() -> None:
         fixed_k = {"k_min": 8, "k_max": 8, "restarts": 3, "method": "dmm", "auto_stop": False}
         cases = [
             ("echo", d1_joints, np.column_stack([np.zeros(len(d1_states)), d1_states]), None),
-            ("learner D=1", d1_joints, d1_states,
-             {**fixed_k, "demo_bags": flipup, "model_dir": str(workdir / "m1")}),
-            ("learner D=7", d7_joints, d7_states,
-             {**fixed_k, "demo_bags": wam_bags, "model_dir": str(workdir / "m7")}),
+            ("learner D=1", d1_joints, d1_states, {**fixed_k, "demo_bags": flipup}),
+            ("learner D=7", d7_joints, d7_states, {**fixed_k, "demo_bags": wam_bags}),
         ]
-        print(f"{args.seconds:g} s of /joint_states at {RATE:g} Hz per case; round trip to the "
-              "command reply [ms]")
-        print(f"{'case':<14}{'replies':>9}{'drops':>7}{'p50':>8}{'p99':>8}{'max':>8}")
-        results = {}
-        for case, joints, states, params in cases:
-            if params is None:  # the echo gets a sequence number as an extra first joint
-                joints = ["bench/seq", *joints]
-            rtt, drops = measure(case.replace(" ", "_").replace("=", ""), group, workdir,
-                                 args.seconds, joints, states, params)
-            results[case] = rtt
-            print(f"{case:<14}{len(rtt):>9}{drops:>7}{np.percentile(rtt, 50):>8.3f}"
-                  f"{np.percentile(rtt, 99):>8.3f}{rtt.max():>8.3f}", flush=True)
-        echo = results["echo"]
-        for case in ("learner D=1", "learner D=7"):
-            r = results[case]
-            print(f"{case} / echo: p50 x{np.percentile(r, 50) / np.percentile(echo, 50):.2f}, "
-                  f"p99 x{np.percentile(r, 99) / np.percentile(echo, 99):.2f}")
+        load = not args.no_load
+        print(f"{args.seconds:g} s of /joint_states per case; round trip to the command reply "
+              f"[ms]; {'a long fit and two query clients beside the stream' if load else 'no load'}")
+        print(f"{'rate':>6} {'case':<14}{'replies':>9}{'drops':>7}{'counted':>9}{'p50':>8}"
+              f"{'p99':>8}{'max':>8}")
+        for rate in args.rates:
+            results = {}
+            for case, joints, states, params in cases:
+                if params is None:  # the echo gets a sequence number as an extra first joint
+                    joints = ["bench/seq", *joints]
+                else:
+                    params = {**params, "model_dir": str(workdir / f"m{len(results)}_{rate:g}")}
+                name = f"{case.replace(' ', '_').replace('=', '')}_{rate:g}"
+                rtt, drops, counted = measure(name, group, workdir, args.seconds, rate,
+                                              joints, states, params, load)
+                results[case] = rtt
+                print(f"{rate:>6g} {case:<14}{len(rtt):>9}{drops:>7}"
+                      f"{'-' if counted is None else counted:>9}{np.percentile(rtt, 50):>8.3f}"
+                      f"{np.percentile(rtt, 99):>8.3f}{rtt.max():>8.3f}", flush=True)
+            echo = results["echo"]
+            for case in ("learner D=1", "learner D=7"):
+                r = results[case]
+                print(f"{rate:>6g} {case} / echo: p50 x"
+                      f"{np.percentile(r, 50) / np.percentile(echo, 50):.2f}, p99 x"
+                      f"{np.percentile(r, 99) / np.percentile(echo, 99):.2f}", flush=True)
 
 
 if __name__ == "__main__":

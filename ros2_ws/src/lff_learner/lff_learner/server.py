@@ -14,6 +14,7 @@ and the same updates, continues with the same draws.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import threading
 import time
@@ -24,6 +25,7 @@ from typing import Any, Callable, Protocol, Sequence
 import numpy as np
 
 from lff_common.bags import BagError
+from lff_common.worker import WorkerError
 from lff_learner.checkpoints import CheckpointStore
 from lff_learner.config import LEARNER
 from lff_learner.dataset import build_dataset
@@ -98,11 +100,16 @@ class ModelServer:
     ----------
     config : a config of :data:`lff_learner.config.LEARNER`
     log : where fits, updates and problems are reported
+    compute : runs the work of a fit or an update, ``compute(function, *args)`` (default: in
+        the calling thread; the learner node: in a worker process, so that seconds of EM do not
+        hold the interpreter lock the 500 Hz stream needs)
     """
 
-    def __init__(self, config: Any, log: Logger) -> None:
+    def __init__(self, config: Any, log: Logger,
+                 compute: Callable[..., Any] | None = None) -> None:
         self.config = config
         self.log = log
+        self.compute = compute or run_here
         self.store = CheckpointStore(config.model_dir) if config.model_dir else None
         self.model: LearnedModel | None = None
         self.checkpoint = ""
@@ -158,7 +165,8 @@ class ModelServer:
         with the parameter's name). ``failure_modes``: one label per bag replacing the bag's
         (a failure of that mode); None: the bags' own labels. The joints' limits come from
         the ``velocity_limits`` parameter, else the model of the ``robot`` parameter, else of
-        the robot the demonstrations name; a fit without any is refused."""
+        the robot the demonstrations name; a fit without any is refused. The work runs in
+        ``compute`` (the node's worker process)."""
         if self.trial_active:
             return Answer(False, "a trial is active: call ~/stop_trial before fitting")
         if not bags:
@@ -170,17 +178,12 @@ class ModelServer:
             return Answer(False, str(exc))
         t0 = time.monotonic()
         try:
-            demos, joints = load_trajectories(bags, list(joints) or None, failure_modes)
-            dataset = build_dataset(demos, smoothing=checked.smoothing,
-                                    rest_speed=checked.rest_speed)
-            model = fit_model(dataset, joints, method, k_range=range(k_min, k_max + 1),
-                              n_init=restarts, random_state=seed,
-                              reward_weighted=reward_weighted,
-                              reg_covar=checked.reg_covar or None,
-                              limits=self._limits(joints, dataset.robots),
-                              **{k: getattr(checked, k) for k in POLICY_OPTIONS})
+            model = self.compute(fit_from_bags, [str(b) for b in bags], list(joints),
+                                 failure_modes, dataclasses.asdict(checked), reward_weighted)
         except (BagError, ValueError) as exc:
             return Answer(False, f"fit failed: {exc}")
+        except WorkerError as exc:
+            return Answer(False, f"fit failed: {exc}", failed=True)
         with self.lock:
             if self.trial_active:
                 return Answer(False, "a trial started while fitting: the fit is dropped")
@@ -188,30 +191,10 @@ class ModelServer:
         if error:
             return Answer(False, f"fit done but the checkpoint could not be written: {error}",
                           failed=True)
-        return Answer(True, f"fitted {method} on {len(demos)} bag(s), {model.n_points} points, "
-                            f"joints {', '.join(joints)}: K={model.n_components} by BIC over "
-                            f"{k_min}..{k_max} x {restarts} restarts in "
+        return Answer(True, f"fitted {method} on {len(bags)} bag(s), {model.n_points} points, "
+                            f"joints {', '.join(model.joints)}: K={model.n_components} by BIC "
+                            f"over {k_min}..{k_max} x {restarts} restarts in "
                             f"{time.monotonic() - t0:.2f} s; checkpoint {checkpoint or 'none'}")
-
-    def _limits(self, joints: Sequence[str], robots: Sequence[str]) -> Limits:
-        c = self.config
-        if c.velocity_limits:
-            if len(c.velocity_limits) != len(joints):
-                raise ValueError(f"velocity_limits must hold one limit per joint "
-                                 f"({', '.join(joints)}), got {len(c.velocity_limits)}")
-            return Limits.given(joints, c.velocity_limits)
-        named = sorted({r for r in robots if r})
-        if not c.robot and len(named) > 1:
-            raise ValueError(f"the demonstrations come from several robots ({', '.join(named)}):"
-                             " set the robot parameter")
-        robot = c.robot or (named[0] if named else "")
-        if not robot:
-            raise ValueError("no limits for the joints: the demonstrations name no robot; set "
-                             f"the robot parameter ({', '.join(ROBOT_NAMES)}) or velocity_limits")
-        if robot not in ROBOT_NAMES:
-            raise ValueError(f"robot {robot!r} has no model here ({', '.join(ROBOT_NAMES)}): "
-                             "give its velocity_limits")
-        return Limits.of_robot(robot, joints)
 
     # -- update --------------------------------------------------------------------------------
 
@@ -238,32 +221,31 @@ class ModelServer:
             return Answer(False, "no model is fitted: call ~/fit before ~/update")
         if self.trial_active:
             return Answer(False, "a trial is active: call ~/stop_trial before updating")
+        if not bag_path:
+            points = np.asarray(positions, dtype=float)
+            if stamps is None:
+                if n_joints != model.n_dims:
+                    return Answer(False, f"n_joints must be {model.n_dims} (joints "
+                                         f"{', '.join(model.joints)}), got {n_joints}")
+                if points.size == 0 or points.size % model.n_dims:
+                    return Answer(False, f"positions must be a row-major (T x {model.n_dims}) "
+                                         f"trajectory, got {points.size} values")
+                if not dt > 0:
+                    return Answer(False, f"dt must be > 0 s for an inline trajectory, got "
+                                         f"{dt}")
+                points, stamps = points.reshape(-1, model.n_dims), float(dt)
+            source = source or f"inline trajectory {model.n_updates + 1}"
+        else:
+            points, source = None, bag_path
         try:
-            if bag_path:
-                trial, _ = load_trajectory(bag_path, model.joints)
-                points, times, source = trial.positions, trial.stamps, bag_path
-            else:
-                points = np.asarray(positions, dtype=float)
-                if stamps is None:
-                    if n_joints != model.n_dims:
-                        return Answer(False, f"n_joints must be {model.n_dims} (joints "
-                                             f"{', '.join(model.joints)}), got {n_joints}")
-                    if points.size == 0 or points.size % model.n_dims:
-                        return Answer(False, f"positions must be a row-major (T x "
-                                             f"{model.n_dims}) trajectory, got {points.size} "
-                                             "values")
-                    if not dt > 0:
-                        return Answer(False, f"dt must be > 0 s for an inline trajectory, got "
-                                             f"{dt}")
-                    points, times = points.reshape(-1, model.n_dims), float(dt)
-                else:
-                    times = stamps
-                source = source or f"inline trajectory {model.n_updates + 1}"
-            updated = model.update(points, times, success=success, failure_mode=failure_mode,
-                                   reward=reward, weight=weight if weight != 0 else 1.0,
-                                   random_state=self._seed("update"), source=source)
+            updated = self.compute(merge_trial, model, bag_path, points, stamps, dict(
+                success=success, failure_mode=failure_mode, reward=reward,
+                weight=weight if weight != 0 else 1.0, random_state=self._seed("update"),
+                source=source))
         except (BagError, ValueError) as exc:
             return Answer(False, f"update rejected: {exc}")
+        except WorkerError as exc:
+            return Answer(False, f"update not applied: {exc}", failed=True)
         with self.lock:
             if self.trial_active or self.model is not model:
                 return Answer(False, "a trial started (or another model came) while updating: "
@@ -396,3 +378,56 @@ class ModelServer:
                 return "", exc
         self._install(model, checkpoint)
         return checkpoint, None
+
+
+# -- the work of fits and updates: module functions, so that they can run in another process ---
+
+def fit_from_bags(bags: list[str], joints: list[str], failure_modes: Sequence[str] | None,
+                  values: dict[str, Any], reward_weighted: bool) -> LearnedModel:
+    """Read the bags and fit the model of the LEARNER parameter ``values`` (method, K range,
+    restarts, seed, dataset settings, policy options, limits)."""
+    config = LEARNER.config(values)
+    demos, joints = load_trajectories(bags, joints or None, failure_modes)
+    dataset = build_dataset(demos, smoothing=config.smoothing, rest_speed=config.rest_speed)
+    return fit_model(dataset, joints, config.method,
+                     k_range=range(config.k_min, config.k_max + 1), n_init=config.restarts,
+                     random_state=config.seed, reward_weighted=reward_weighted,
+                     reg_covar=config.reg_covar or None,
+                     limits=resolve_limits(config, joints, dataset.robots),
+                     **{k: getattr(config, k) for k in POLICY_OPTIONS})
+
+
+def merge_trial(model: LearnedModel, bag_path: str, positions: np.ndarray | None,
+                stamps: Any, fields: dict[str, Any]) -> LearnedModel:
+    """``model`` with one trial merged: from its bag, or its (T, D) positions and stamps."""
+    if bag_path:
+        trial, _ = load_trajectory(bag_path, model.joints)
+        positions, stamps = trial.positions, trial.stamps
+    return model.update(positions, stamps, **fields)
+
+
+def resolve_limits(config: Any, joints: Sequence[str], robots: Sequence[str]) -> Limits:
+    """The joints' limits: ``config.velocity_limits``, else the model file of
+    ``config.robot``, else of the one robot the demonstrations name."""
+    if config.velocity_limits:
+        if len(config.velocity_limits) != len(joints):
+            raise ValueError(f"velocity_limits must hold one limit per joint "
+                             f"({', '.join(joints)}), got {len(config.velocity_limits)}")
+        return Limits.given(joints, config.velocity_limits)
+    named = sorted({r for r in robots if r})
+    if not config.robot and len(named) > 1:
+        raise ValueError(f"the demonstrations come from several robots ({', '.join(named)}): "
+                         "set the robot parameter")
+    robot = config.robot or (named[0] if named else "")
+    if not robot:
+        raise ValueError("no limits for the joints: the demonstrations name no robot; set the "
+                         f"robot parameter ({', '.join(ROBOT_NAMES)}) or velocity_limits")
+    if robot not in ROBOT_NAMES:
+        raise ValueError(f"robot {robot!r} has no model here ({', '.join(ROBOT_NAMES)}): give "
+                         "its velocity_limits")
+    return Limits.of_robot(robot, joints)
+
+
+def run_here(function: Callable[..., Any], *args: Any) -> Any:
+    """Run a fit or update in the calling thread (in-process sessions)."""
+    return function(*args)

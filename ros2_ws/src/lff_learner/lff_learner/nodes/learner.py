@@ -16,13 +16,15 @@
 What the learner does is :class:`lff_learner.server.ModelServer`'s; this file translates
 messages.
 
-Threads: the 500 Hz stream has a node and a single-threaded executor of its own (``_learner_
-stream``, hidden by its underscore; rclpy's multi-threaded executor adds milliseconds per
-callback), in the main thread. The services run on the ``learner`` node in two other threads,
-fits and updates in one (they take up to seconds) and everything else in the other, so neither
-a fit nor a query ever waits for the other or holds up the stream; the Python interpreter hands
-its lock between threads every 0.5 ms (instead of 5 ms) so that a fit computing beside the
-stream delays a command by at most that.
+Threads and processes: the 500 Hz stream has a node of its own (``_learner_stream``, hidden by
+its underscore) served in the main thread by a lean wait loop instead of an executor
+(:class:`lff_common.ros.stream_loop.SubscriptionLoop`: rclpy's executors spend more per message
+than the stream's own work at 1 kHz). The services run on the ``learner`` node in two
+other threads, fits and updates in one (they take up to seconds) and everything else in the
+other, so neither a fit nor a query waits for the other; the work of a fit or an update runs in
+a worker process, so that its seconds of EM never hold the interpreter's lock the stream needs.
+The interpreter hands its lock between threads every 0.5 ms (instead of 5 ms), which bounds
+what a query computing beside the stream can delay a command by.
 """
 from __future__ import annotations
 
@@ -32,7 +34,7 @@ from array import array
 from typing import Callable
 
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
-from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
+from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
@@ -41,7 +43,9 @@ from std_srvs.srv import Trigger
 from lff_common import interfaces
 from lff_common.ros.parameters import declare_parameters
 from lff_common.ros.qos import profile
-from lff_common.ros.startup import run_node, spin, spin_in_thread
+from lff_common.ros.startup import run_node, spin_in_thread
+from lff_common.ros.stream_loop import SubscriptionLoop
+from lff_common.worker import Worker
 from lff_learner.config import LEARNER
 from lff_learner.server import Answer, ModelServer, ModelSummary
 from lff_learner.stream import StreamSummary
@@ -58,7 +62,10 @@ class LearnerNode(Node):
     def __init__(self) -> None:
         super().__init__(LEARNER.node)
         config = declare_parameters(self, LEARNER)
-        self.server = ModelServer(config, self.get_logger())
+        # Fits and updates run in a worker process: seconds of EM in a thread of this one
+        # would hold the interpreter's lock against the stream (measured: commands seconds late).
+        self.worker = Worker()
+        self.server = ModelServer(config, self.get_logger(), self.worker.run)
         self._last_skip_log = -float("inf")
         self._command = Float64MultiArray()
         self._status_pub = self.create_publisher(ModelStatus, "~/status",
@@ -69,8 +76,8 @@ class LearnerNode(Node):
                                 start_parameter_services=False)
         self._command_pub = self.stream_node.create_publisher(
             Float64MultiArray, config.command_topic, profile(interfaces.SENSOR_DATA))
-        self.stream_node.create_subscription(JointState, config.state_topic, self._on_state,
-                                             profile(interfaces.SENSOR_DATA))
+        self.stream_loop = SubscriptionLoop(self.stream_node, JointState, config.state_topic,
+                                            profile(interfaces.SENSOR_DATA), self._on_state)
         self._sequence: int | None = None  # the last state's publication sequence number
         self._trial_dropped = 0
         self._answered = self._dropped = 0
@@ -241,14 +248,15 @@ def _spin(node: LearnerNode) -> None:
     services = MultiThreadedExecutor(num_threads=2)
     services.add_node(node)
     thread = spin_in_thread(services, "learner_services")
-    stream = SingleThreadedExecutor()
-    stream.add_node(node.stream_node)
     try:
-        spin(stream)
+        node.stream_loop.spin()
+    except KeyboardInterrupt:
+        pass
     finally:
-        stream.shutdown()
         services.shutdown()
         thread.join(5.0)
+        node.worker.close()
+        node.stream_loop.destroy()
         node.stream_node.destroy_node()
 
 
