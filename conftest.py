@@ -1,7 +1,8 @@
-"""Test-run environment shared by every test: DDS on loopback, a fresh ROS domain per run.
+"""Test-run environment shared by every test: DDS on loopback, a fresh ROS domain per run, Ray
+quiet and on loopback.
 
-Set before any test imports rclpy or starts a node, so the whole run, and every node process it
-starts, stays on this machine and cannot meet another run's nodes.
+Set before any test imports rclpy or ray or starts a node, so the whole run, and every node
+process and Ray cluster it starts, stays on this machine and cannot meet another run's nodes.
 """
 import os
 import random
@@ -16,9 +17,13 @@ def pytest_configure(config):
     os.environ["RMW_IMPLEMENTATION"] = "rmw_fastrtps_cpp"
     # A fresh domain for this run (Fast DDS's port mapping allows 0..232 on Linux; stay low).
     os.environ["ROS_DOMAIN_ID"] = str(random.SystemRandom().randint(1, 100))
+    # Ray (lff_experiments): no usage statistics; its node address stays 127.0.0.1.
+    os.environ["RAY_USAGE_STATS_ENABLED"] = "0"
+    os.environ["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = "0"
     config.stash["ros_domain_id"] = os.environ["ROS_DOMAIN_ID"]
 
 
 def pytest_report_header(config):
     return (f"ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']} (fresh for this run), "
-            f"ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, Fast DDS profile: loopback only")
+            f"ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, Fast DDS profile: loopback only, "
+            f"Ray: no usage stats, node on 127.0.0.1")

@@ -4,6 +4,9 @@
 # `make setup` must have run once (make test / make demo do it too).
 # To talk to nodes on other machines, after sourcing:
 #     export ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET; unset FASTRTPS_DEFAULT_PROFILES_FILE
+# Ray (experiments run --ray) reports no usage statistics and its node stays on 127.0.0.1; for
+# a Ray cluster of several machines, after sourcing:
+#     export RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER=1
 
 if [ -n "${BASH_SOURCE:-}" ]; then _lff_root="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 elif [ -n "${ZSH_VERSION:-}" ]; then _lff_root="$(cd "$(dirname "${(%):-%x}")" && pwd)"
@@ -35,5 +38,8 @@ else . "$_lff_root/ros2_ws/install/setup.bash"; fi
 export RMW_IMPLEMENTATION=rmw_fastrtps_cpp
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 export FASTRTPS_DEFAULT_PROFILES_FILE="$_lff_root/config/fastdds_localhost.xml"
+export RAY_USAGE_STATS_ENABLED=0
+# Ray otherwise turns a node address of 127.0.0.1 into the machine's network address.
+export RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER=0
 export LFF_ROOT="$_lff_root"
 unset _lff_root _lff_system_ros
