@@ -40,6 +40,9 @@ class RunReport:
         The table as Markdown ("" when it was not written).
     wall_seconds : float
         Wall time of the run [s].
+    job_seconds : float
+        The run's jobs' own time in their workers, added up [s] (wall x workers when the
+        workers were never idle and the runner cost nothing).
     peak_rss_kib : dict of str to int
         Peak resident memory of each worker that ran a job [KiB], by ``host:pid``.
     """
@@ -52,6 +55,7 @@ class RunReport:
     table_files: list[Path] = field(default_factory=list)
     markdown: str = ""
     wall_seconds: float = 0.0
+    job_seconds: float = 0.0
     peak_rss_kib: dict[str, int] = field(default_factory=dict)
 
     @property
@@ -103,6 +107,7 @@ def run_experiment(experiment: Experiment, executor: Executor, out: Path, *,
         tasks = [Task(job.key, job.params, seeds_of[job.key]) for job in todo]
         for outcome in executor.run(experiment.job_function, tasks):
             job = by_key[outcome.key]
+            report.job_seconds += outcome.seconds
             if outcome.worker:
                 report.peak_rss_kib[outcome.worker] = max(
                     outcome.peak_rss_kib, report.peak_rss_kib.get(outcome.worker, 0))
@@ -146,7 +151,8 @@ def describe(report: RunReport, experiment: Experiment, executor: Executor, out:
         lines += [report.markdown]
     lines.append(f"{experiment.name}: {report.total} jobs, {report.ran} run now, "
                  f"{report.skipped} already done, {len(report.failures)} failed; "
-                 f"{executor.description}; wall time {report.wall_seconds:.1f} s")
+                 f"{executor.description}; wall time {report.wall_seconds:.1f} s, "
+                 f"jobs' own time {report.job_seconds:.1f} s")
     if report.peak_rss_kib:
         peaks = sorted(report.peak_rss_kib.values())
         lines.append(f"peak resident memory per worker: max {peaks[-1] / 1024:.0f} MiB, "

@@ -76,24 +76,30 @@ def is_loopback(hex_address: str) -> bool:
         host.startswith("0000000000000000FFFF0000") and host.endswith("7F"))
 
 
-def test_the_cluster_listens_on_loopback_only(cluster):
+def listening_addresses(cluster) -> dict[int, str]:
+    """Socket inode -> address of every listening TCP socket of the cluster's processes
+    (and of its drivers, which hold its token too)."""
     listening = listening_inodes()
     ours = {}
     for pid in cluster_processes(cluster):
         try:
             for fd in Path(f"/proc/{pid}/fd").iterdir():
                 target = os.readlink(fd)
-                if target.startswith("socket:["):
-                    inode = int(target[8:-1])
-                    if inode in listening:
-                        ours[inode] = listening[inode]
-        except OSError:
+                if target.startswith("socket:[") and int(target[8:-1]) in listening:
+                    ours[int(target[8:-1])] = listening[int(target[8:-1])]
+        except OSError:  # the process or the descriptor is gone meanwhile
             continue
-    assert ours, "found no listening socket of the cluster"
+    return ours
+
+
+def test_the_cluster_listens_on_loopback_only(cluster):
+    ours = listening_addresses(cluster)
+    assert len(ours) >= 3, f"found too few listening sockets of the cluster: {ours}"
     assert all(is_loopback(address) for address in ours.values()), ours
 
 
 def test_ctrl_c_cancels_the_running_ray_tasks(cluster, experiments_command, tmp_path):
+    # 6 jobs of 60 s on 2 CPUs: interrupted once two are running
     proc = subprocess.Popen([experiments_command, "run", "selfcheck", "--ray", cluster.address,
                              "--seeds", "2", "--option", "sleep=60", "--out", "out"],
                             cwd=tmp_path, env=cluster.env, stdout=subprocess.PIPE,
@@ -108,6 +114,9 @@ def test_ctrl_c_cancels_the_running_ray_tasks(cluster, experiments_command, tmp_
         while len(running_tasks()) < 2 and time.monotonic() < deadline:
             time.sleep(0.1)
         assert len(running_tasks()) == 2, "the two CPUs are not running jobs"
+        # a driver and busy workers listen on loopback only, too
+        ours = listening_addresses(cluster)
+        assert all(is_loopback(address) for address in ours.values()), ours
         os.killpg(proc.pid, signal.SIGINT)
         out, err = proc.communicate(timeout=30)
     finally:
