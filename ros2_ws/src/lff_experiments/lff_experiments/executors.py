@@ -210,8 +210,8 @@ class RayCluster(Executor):
     Parameters
     ----------
     address : str
-        ``auto`` (the cluster ``ray start --head`` started on this machine), ``HOST:PORT`` of
-        a cluster's head (its GCS), or a ``ray://`` client address.
+        ``auto`` (the cluster ``ray start --head`` started on this machine) or ``HOST:PORT``
+        of a cluster's head (its GCS); this process must run on a node of that cluster.
 
     Raises
     ------
@@ -233,7 +233,9 @@ class RayCluster(Executor):
                 "machine with `ray start --head --num-cpus=N`, or give the head's HOST:PORT"
             ) from None
         cpus = ray.cluster_resources().get("CPU", 0)
-        self.description = f"Ray cluster at {address}, {cpus:g} CPUs"
+        where = ray.get_runtime_context().gcs_address
+        self.description = (f"Ray cluster at {where}"
+                            f"{'' if where == address else f' (--ray {address})'}, {cpus:g} CPUs")
         self._refs: dict[Any, str] = {}
 
     def run(self, fn: JobFunction, tasks: Sequence[Task]) -> Iterator[Outcome]:

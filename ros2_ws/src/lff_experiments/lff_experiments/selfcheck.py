@@ -10,7 +10,7 @@ the fraction that falls inside. The table has one row per dimension: the exact v
 pi^(d/2) / Gamma(d/2 + 1), the pooled estimate over the seeds' jobs, the spread of the jobs'
 estimates, and z, the pooled estimate's error in binomial standard errors; ``ok`` is |z| < 4
 (a correct installation fails that about once in 16,000 rows). The figure shows every job's
-estimate relative to the exact volume.
+estimate relative to the exact volume, by seed.
 
 Reproducibility: with the same ``--seed``, ``--seeds`` and options, ``table.csv`` is the same
 byte for byte (the run prints its sha256) for 1 worker, N workers or a Ray cluster, given the
@@ -111,8 +111,10 @@ def reduce(results: list[JobResult], options: dict[str, Any]) -> Reduction:
     from matplotlib.figure import Figure  # here: the job workers never need matplotlib
 
     by_dim: dict[int, list[dict]] = {}
+    seeds: dict[int, list[int]] = {}
     for r in results:
         by_dim.setdefault(r.result["dim"], []).append(r.result)
+        seeds.setdefault(r.result["dim"], []).append(r.job.params["seed"])
     rows = []
     figure = Figure(figsize=(6.4, 3.6), layout="constrained")
     ax = figure.add_subplot()
@@ -126,10 +128,9 @@ def reduce(results: list[JobResult], options: dict[str, Any]) -> Reduction:
         spread = float(estimates.std(ddof=1)) if len(items) > 1 else float("nan")
         z = (pooled - exact) / stderr
         rows.append([dim, len(items), samples, exact, pooled, spread, z, abs(z) < 4.0])
-        ax.plot(range(1, len(items) + 1), estimates / exact - 1.0, "o-", ms=4,
-                label=f"d = {dim}")
+        ax.plot(seeds[dim], estimates / exact - 1.0, "o", ms=4, label=f"d = {dim}")
     ax.axhline(0.0, color="0.3", lw=0.8)
-    ax.set_xlabel("job (seed order)")
+    ax.set_xlabel("seed (--seeds)")
     ax.set_ylabel("estimate / exact volume - 1")
     ax.set_title("selfcheck: Monte Carlo volume of the unit ball")
     ax.legend(fontsize="small")
