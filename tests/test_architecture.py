@@ -9,8 +9,10 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 SRC = ROOT / "ros2_ws" / "src"
 #: Each package and the lff packages it may import: the dependency order
-#: lff_learner | lff_teach -> lff_sim_bridge -> lff_common -> lff_msgs.
+#: lff_experiments -> lff_learner | lff_teach -> lff_sim_bridge -> lff_common -> lff_msgs.
 ALLOWED = {
+    "lff_experiments": {"lff_learner", "lff_teach", "lff_sim_bridge", "lff_common",
+                        "lff_msgs"},
     "lff_common": {"lff_msgs"},
     "lff_sim_bridge": {"lff_common", "lff_msgs"},
     "lff_teach": {"lff_sim_bridge", "lff_common", "lff_msgs"},
