@@ -28,6 +28,11 @@ TRIAL_OUTCOME = "/lff/trial_outcome"
 DEMO_INFO = "/lff/demo_info"
 """lff_msgs/DemoInfo: the label inside every demonstration and trial bag."""
 SKELETON = "/skeleton"
+#: geometry_msgs/PoseStamped: the motion capture's pose of the task's tracked site (the sim
+#: bridge's, once per control period) and, in a teaching-device bag, the device tip's.
+TRACKED_POSE = "/lff/tracked_pose"
+#: geometry_msgs/PoseStamped targets of the hand holding a teaching device (the sim's mocap).
+MOCAP = "/lff/mocap"
 """lff_msgs/Skeleton frames of a skeleton tracker."""
 
 # -- nodes (default names) ------------------------------------------------------------------

@@ -425,7 +425,7 @@ class SimBridge:
         c = self._config
         return _renamed(Simulation, _PARAMETER_OF_ARGUMENT)(
             load_robot(c.robot), task or None, seed=stream, control_rate=c.rate,
-            timestep=c.timestep, controlled_joints=c.controlled_joints or None,
+            timestep=c.timestep or None, controlled_joints=c.controlled_joints or None,
             gravity_compensation=c.gravity_compensation, teach_joints=c.teach_joints)
 
     def _open_viewer(self) -> None:

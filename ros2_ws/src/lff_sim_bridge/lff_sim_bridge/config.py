@@ -33,8 +33,8 @@ PARAMETERS = params.ParameterTable(interfaces.SIM_NODE, [
                   "(steps at wall-clock rate with the latest command)", choices=MODES),
     params.double("rate", 500.0, "control rate: one command / one /joint_states per period",
                   unit="Hz", above=0.0),
-    params.double("timestep", 0.002, "MuJoCo timestep; 1/rate must be a whole multiple",
-                  unit="s", above=0.0),
+    params.double("timestep", 0.0, "MuJoCo timestep; 1/rate must be a whole multiple; 0: the "
+                  "task's (peg_in_hole 0.0005), else 0.002", unit="s", minimum=0.0),
     params.strings("controlled_joints", "joints commanded by command_topic, in command order; "
                    "empty: the task's but its teach joints (no task: every servoed joint that "
                    "is not a teach joint)"),

@@ -38,6 +38,9 @@ from .assets import model_path
 from .robot import Robot, load_robot
 from .task import Outcome, Task, get_task
 
+DEFAULT_TIMESTEP = 0.002
+"""The MuJoCo timestep [s] of scenes whose task asks for none."""
+
 MAX_REFERENCE_LEAD = 0.1
 """How far the servo reference may run ahead of the measured position [rad]."""
 
@@ -73,7 +76,8 @@ class Simulation:
     task : a Task instance, a registered task name, or None (the robot alone on a floor)
     seed : int or numpy Generator seeding the task's randomness (see :meth:`reset`)
     control_rate : control periods per second [Hz]; :meth:`step` advances one period
-    timestep : MuJoCo timestep [s]; the control period must be a whole number of timesteps
+    timestep : MuJoCo timestep [s]; the control period must be a whole number of timesteps;
+        None: the task's (:attr:`Task.timestep`), else :data:`DEFAULT_TIMESTEP`
     controlled_joints : the joints :meth:`step` commands, in command order (default: the
         task's, else every servoed joint, less the teach joints)
     gravity_compensation : compensate the robot's weight in its motors
@@ -89,11 +93,14 @@ class Simulation:
 
     def __init__(self, robot: str | Robot, task: Task | str | None = None, *,
                  seed: int | np.random.Generator = 0, control_rate: float = 500.0,
-                 timestep: float = 0.002, controlled_joints: Sequence[str] | None = None,
+                 timestep: float | None = None, controlled_joints: Sequence[str] | None = None,
                  gravity_compensation: bool = True, teach_joints: Sequence[str] = (),
                  hold_gain: float = 20.0) -> None:
         self.robot = robot if isinstance(robot, Robot) else load_robot(robot)
         self.task = _checked_task(task, self.robot)
+        if timestep is None:
+            timestep = (self.task.timestep if self.task is not None and self.task.timestep
+                        else DEFAULT_TIMESTEP)
         self.timestep, self.control_period, self._substeps = _periods(control_rate, timestep)
         self.teach_joints = self._servoed(teach_joints, "teach_joints")
         if controlled_joints is None:
@@ -116,7 +123,10 @@ class Simulation:
         self._start = self._start_pose()
 
         path = model_path(self.task.scene) if self.task is not None else self.robot.path
-        self._model = mujoco.MjModel.from_xml_path(str(path))
+        spec = mujoco.MjSpec.from_file(str(path))
+        if self.task is not None:
+            self.task.edit_scene(spec)
+        self._model = spec.compile()
         self._data = mujoco.MjData(self._model)
         self._model.opt.timestep = self.timestep
         if self._model.opt.integrator not in _IMPLICIT:
@@ -259,6 +269,57 @@ class Simulation:
     def outcome(self) -> Outcome | None:
         """The trial's verdict: None without a task or while the trial runs."""
         return self._outcome
+
+    def site_pose(self, site: str) -> tuple[np.ndarray, np.ndarray]:
+        """A site's position [m], shape (3,), and orientation (unit quaternion w, x, y, z),
+        shape (4,), in the world frame, as a motion capture system measures a marker body.
+
+        Raises
+        ------
+        ValueError
+            The scene has no such site.
+        """
+        index = mujoco.mj_name2id(self._model, mujoco.mjtObj.mjOBJ_SITE, site)
+        if index < 0:
+            raise ValueError(f"site: the scene has no site {site!r}")
+        quaternion = np.empty(4)
+        mujoco.mju_mat2Quat(quaternion, self._data.site_xmat[index])
+        return self._data.site_xpos[index].copy(), quaternion
+
+    def tracked_pose(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """The pose of the task's tracked site (:meth:`site_pose`), None without one."""
+        if self.task is None or not self.task.tracked_site:
+            return None
+        return self.site_pose(self.task.tracked_site)
+
+    def set_mocap(self, body: str, position: Sequence[float] | np.ndarray,
+                  quaternion: Sequence[float] | np.ndarray | None = None) -> None:
+        """Move a mocap body (a hand holding a teaching device) to a pose, held until the
+        next call or reset (which puts it back where the scene has it).
+
+        Parameters
+        ----------
+        body : a mocap body of the scene
+        position : [m], shape (3,), world frame
+        quaternion : (w, x, y, z), shape (4,), normalised here; None keeps the current one
+
+        Raises
+        ------
+        ValueError
+            Not a mocap body, wrong shapes or non-finite values (nothing is moved).
+        """
+        index = mujoco.mj_name2id(self._model, mujoco.mjtObj.mjOBJ_BODY, body)
+        mocap = int(self._model.body_mocapid[index]) if index >= 0 else -1
+        if mocap < 0:
+            raise ValueError(f"body: {body!r} is not a mocap body of the scene")
+        position = validation.float_array(position, "position", shape=(3,))
+        if quaternion is not None:
+            quaternion = validation.float_array(quaternion, "quaternion", shape=(4,))
+            norm = float(np.linalg.norm(quaternion))
+            if norm < 1e-9:
+                raise ValueError("quaternion: expected a unit quaternion (w, x, y, z), got zero")
+            self._data.mocap_quat[mocap] = quaternion / norm
+        self._data.mocap_pos[mocap] = position
 
     # -- internals -----------------------------------------------------------------------------
 

@@ -79,8 +79,12 @@ class Task(abc.ABC):
     initial_position : joint name -> start position [rad] for the joints that do not start at
         the robot's home pose (any of the robot's joints but mimic followers)
     timeout : a trial without a verdict after this long [s] ends with failure_mode "timeout"
+    timestep : the MuJoCo timestep [s] the task's contacts need; None: the Simulation's default
+    tracked_site : a site the motion capture measures (its pose is published with the joint
+        states); ``""``: none
 
-    The Simulation calls :meth:`reset` at each reset, after the robot is placed in its start
+    The Simulation calls :meth:`edit_scene` once, before compiling the scene, :meth:`reset` at
+    each reset, after the robot is placed in its start
     pose, and :meth:`update` once per control period until it returns an Outcome.
     """
 
@@ -90,6 +94,17 @@ class Task(abc.ABC):
     controlled_joints: tuple[str, ...]
     initial_position: Mapping[str, float] = MappingProxyType({})
     timeout: float
+    timestep: float | None = None
+    tracked_site: str = ""
+
+    def edit_scene(self, spec: mujoco.MjSpec) -> None:
+        """Add to the scene what its MJCF file cannot say (an attachment to the robot's
+        flange, generated geometry) before it is compiled; the default adds nothing.
+
+        Parameters
+        ----------
+        spec : the scene as parsed from ``scene`` (robot included)
+        """
 
     @abc.abstractmethod
     def reset(self, model: mujoco.MjModel, data: mujoco.MjData,

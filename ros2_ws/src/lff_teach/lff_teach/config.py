@@ -10,7 +10,7 @@ from lff_teach.hand import Variability
 from lff_teach.refinement import NAO_RIGHT_ARM_LIMITS, THROW_JOINT, ThrowRefinement
 from lff_teach.synthetic_skeleton import N_ACTORS, N_REPETITIONS
 
-TEACH_MODES = ("kinesthetic", "skeleton")
+TEACH_MODES = ("kinesthetic", "skeleton", "device")
 
 _REFINEMENT = ThrowRefinement()
 _THROW_LIMITS = NAO_RIGHT_ARM_LIMITS[THROW_JOINT]
@@ -24,12 +24,18 @@ TEACH = params.ParameterTable(interfaces.TEACH_NODE, [
                   "~/label relabels only bags under it", allow_empty=False),
     params.string("task", "", "DemoInfo.task when StartDemo.task is empty (then one of the two "
                   "is needed)"),
-    params.string("robot", "", "DemoInfo.robot; empty: wam (kinesthetic), nao (skeleton)"),
+    params.string("robot", "", "DemoInfo.robot; empty: wam (kinesthetic), nao (skeleton), ur5 "
+                  "(device)"),
     params.string("demonstrator", "", "DemoInfo.demonstrator when StartDemo gives none"),
     params.string("state_topic", interfaces.JOINT_STATES,
                   "kinesthetic input (sensor_msgs/JointState)", allow_empty=False),
     params.string("skeleton_topic", interfaces.SKELETON, "skeleton input (lff_msgs/Skeleton)",
                   allow_empty=False),
+    params.string("pose_topic", interfaces.TRACKED_POSE, "device input: the teaching device "
+                  "tip's tracked pose (geometry_msgs/PoseStamped)", allow_empty=False),
+    params.double("sample_rate", 5.0, "device mode: the rate poses are recorded at ([HDM20]: "
+                  "5 Hz); a pose is kept when its stamp is at least 1/sample_rate after the "
+                  "last kept one", unit="Hz", above=0.0),
     params.string("view_topic", "~/nao_joint_states",
                   "skeleton mode: each usable frame mapped to NAO joints", allow_empty=False),
     params.double("start_angle", _REFINEMENT.start_angle,

@@ -13,6 +13,11 @@ A take
 - Kinesthetic: /joint_states messages go into the bag byte for byte. Only the first one is
   decoded, to learn the joint names (``joints`` empty: all of them, in its order) or to check
   that the chosen joints are there.
+- Device ([HDM20] Sect. IV-A): the teaching device tip's tracked poses
+  (geometry_msgs/PoseStamped on ``pose_topic``) are kept at ``sample_rate`` (a pose whose
+  header stamp is at least one sample period, less 1 %, after the last kept one) and go into
+  the bag byte for byte on :data:`~lff_common.bags.TRACKED_POSE_TOPIC`; DemoInfo ``kind``
+  device, ``joints`` empty.
 - Skeleton: each /skeleton frame is decoded and mapped to NAO right-arm joints
   (:data:`NAO_ARM_JOINTS`); frames the tracker got wrong (a missing, non-finite, low-confidence
   or collapsed arm joint), malformed messages and frames not newer than the last one are dropped
@@ -43,18 +48,19 @@ from typing import Any
 import numpy as np
 
 from lff_common.bags import (DEMO_INFO_TOPIC, DEMO_INFO_TYPE, JOINT_STATE_TYPE,
-                             JOINT_STATES_TOPIC, PARTIAL_SUFFIX, QOS_LATCHED, SKELETON_TOPIC,
+                             JOINT_STATES_TOPIC, PARTIAL_SUFFIX, POSE_STAMPED_TYPE,
+                             TRACKED_POSE_TOPIC, QOS_LATCHED, SKELETON_TOPIC,
                              SKELETON_TYPE, BagError, BagRecorder, DemoInfoData,
                              demo_info_message, joint_state_message, label_bag, seconds_to_ns,
                              skeleton_frame)
-from lff_common.bags.messages import NANOSECONDS
+from lff_common.bags.messages import NANOSECONDS, header_stamp_ns
 from lff_common.bags.reader import decode_cdr
 from lff_teach.refinement import THROW_JOINT, RefinementError, ThrowRefinement, refine_throw
 from lff_teach.skeleton import ArmAngles, track_right_arm
 from lff_common.bags.typestore import typestore
 
 #: The robot each mode records when the ``robot`` parameter is empty.
-DEFAULT_ROBOTS = {"kinesthetic": "wam", "skeleton": "nao"}
+DEFAULT_ROBOTS = {"kinesthetic": "wam", "skeleton": "nao", "device": "ur5"}
 #: StartDemo.label values; empty: label later with ~/label.
 LABELS = ("success", "failure", "")
 #: The bag topic of the unrefined skeleton-to-NAO angles (sensor_msgs/JointState).
@@ -118,6 +124,8 @@ class _Take:
     last_stamp: float = -math.inf
     stamps: list[float] = field(default_factory=list)
     elbow_roll: list[float] = field(default_factory=list)
+    # device mode
+    last_pose_ns: int | None = None
 
     def received(self, now_ns: int) -> None:
         if self.first_ns is None:
@@ -263,6 +271,32 @@ class TeachSession:
             take.received(now_ns)
             self._write(take, take.recorder.write, JOINT_STATES_TOPIC, now_ns, data)
 
+    def on_pose(self, data: bytes, now_ns: int) -> bool:
+        """A tracked PoseStamped (raw CDR) received at ``now_ns`` [ns]; device mode.
+
+        Returns
+        -------
+        bool
+            whether it was recorded (a take runs and the pose is one sample period after the
+            last recorded one)
+        """
+        with self._lock:
+            take = self._take
+            if take is None or take.problem or self.config.mode != "device":
+                return False
+            try:
+                stamp_ns = header_stamp_ns(data)
+            except ValueError:
+                self._fail(take, f"a {self.config.pose_topic} message is too short to be a pose")
+                return False
+            period_ns = NANOSECONDS / self.config.sample_rate
+            if take.last_pose_ns is not None and stamp_ns - take.last_pose_ns < 0.99 * period_ns:
+                return False
+            take.last_pose_ns = stamp_ns
+            take.received(now_ns)
+            self._write(take, take.recorder.write, TRACKED_POSE_TOPIC, now_ns, data)
+            return not take.problem
+
     def on_skeleton(self, data: bytes, now_ns: int) -> MappedFrame | None:
         """A /skeleton message (raw CDR) received at ``now_ns`` [ns]; skeleton mode.
 
@@ -329,6 +363,8 @@ class TeachSession:
                 return Reply(False, "not recording: call start first")
             empty = (f"no {self.config.state_topic} message arrived while recording"
                      if self.config.mode == "kinesthetic" else
+                     f"no {self.config.pose_topic} message arrived while recording"
+                     if self.config.mode == "device" else
                      "no usable skeleton frame arrived while recording" + (
                          f" ({dropped_summary(0, take.dropped)})" if take.dropped else ""))
             problem = take.problem or (empty if take.first_ns is None else "")
@@ -338,6 +374,8 @@ class TeachSession:
             try:
                 if self.config.mode == "kinesthetic":
                     return self._finish_kinesthetic(take, now_ns)
+                if self.config.mode == "device":
+                    return self._finish_device(take, now_ns)
                 return self._finish_skeleton(take, now_ns)
             except ValueError as exc:  # BagError, or a DemoInfo the recorded data cannot give
                 take.recorder.abort()
@@ -386,6 +424,10 @@ class TeachSession:
         return Reply(True, f"labelled {path}: {_describe_label(info)}", str(path))
 
     def _add_topics(self, recorder: BagRecorder) -> None:
+        if self.config.mode == "device":
+            recorder.add_topic(TRACKED_POSE_TOPIC, POSE_STAMPED_TYPE)
+            recorder.add_topic(DEMO_INFO_TOPIC, DEMO_INFO_TYPE, qos=QOS_LATCHED)
+            return
         if self.config.mode == "skeleton":
             recorder.add_topic(SKELETON_TOPIC, SKELETON_TYPE)
             recorder.add_topic(MAPPED_JOINTS_TOPIC, JOINT_STATE_TYPE)
@@ -444,6 +486,13 @@ class TeachSession:
         return Reply(True, f"recorded {samples} samples over {duration:.3f} s of "
                            f"{', '.join(info.joints)} into {path} ({_describe_label(info)})",
                      str(path), duration, samples)
+
+    def _finish_device(self, take: _Take, now_ns: int) -> Reply:
+        samples = take.recorder.count(TRACKED_POSE_TOPIC)
+        duration = (take.last_ns - take.first_ns) / NANOSECONDS
+        path, info = self._close(take, now_ns, take.note)
+        return Reply(True, f"recorded {samples} device poses over {duration:.3f} s into {path} "
+                           f"({_describe_label(info)})", str(path), duration, samples)
 
     def _finish_skeleton(self, take: _Take, now_ns: int) -> Reply:
         frames = dropped_summary(take.frames, take.dropped)

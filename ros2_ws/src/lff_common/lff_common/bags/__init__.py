@@ -16,14 +16,17 @@ Writing: :class:`BagRecorder` (incremental, for nodes; raw CDR bytes or type-sto
 from lff_common.bags.errors import BagError
 from lff_common.bags.layout import (DEMO_INFO_TOPIC, DEMO_INFO_TYPE, DEMO_KINDS,
                                    FLOAT64_MULTI_ARRAY_TYPE, JOINT_STATE_TYPE,
-                                   JOINT_STATES_TOPIC, SKELETON_TOPIC, SKELETON_TYPE,
-                                   TOPIC_TYPES, TRIAL_OUTCOME_TOPIC, TRIAL_OUTCOME_TYPE)
+                                   JOINT_STATES_TOPIC, POSE_STAMPED_TYPE, SKELETON_TOPIC,
+                                   SKELETON_TYPE, TOPIC_TYPES, TRACKED_POSE_TOPIC,
+                                   TRIAL_OUTCOME_TOPIC, TRIAL_OUTCOME_TYPE)
 from lff_common.bags.messages import (demo_info_data, demo_info_message,
                                      float64_multi_array_message, header_message,
                                      header_stamp_ns,
                                      joint_state_message, seconds_to_ns, skeleton_frame,
                                      skeleton_message, time_message, time_seconds,
                                      trial_outcome_data, trial_outcome_message)
+from lff_common.bags.poses import (PoseBag, pose_arrays, pose_stamped_message,
+                                   read_pose_bag)
 from lff_common.bags.reader import BagContents, DemoBag, read_bag, read_demo_bag
 from lff_common.bags.records import (DEFAULT_FRAME_ID, DemoInfoData, JointStates, SkeletonFrame,
                                      TrialOutcomeData)
@@ -34,7 +37,8 @@ from lff_common.bags.relabel import label_bag, rewrite_demo_info
 __all__ = [
     "BagContents", "BagError", "BagRecorder", "DEFAULT_FRAME_ID", "DEMO_INFO_TOPIC", "DEMO_INFO_TYPE", "DEMO_KINDS",
     "DemoInfoData", "DemoBag", "FLOAT64_MULTI_ARRAY_TYPE", "JOINT_STATES_TOPIC",
-    "JOINT_STATE_TYPE", "JointStates", "PARTIAL_SUFFIX", "QOS_LATCHED", "QOS_RELIABLE",
+    "JOINT_STATE_TYPE", "JointStates", "PARTIAL_SUFFIX", "POSE_STAMPED_TYPE", "PoseBag",
+    "TRACKED_POSE_TOPIC", "pose_arrays", "pose_stamped_message", "read_pose_bag", "QOS_LATCHED", "QOS_RELIABLE",
     "QOS_SENSOR_DATA", "SKELETON_TOPIC", "SKELETON_TYPE", "SkeletonFrame", "TOPIC_TYPES", "TRIAL_OUTCOME_TOPIC",
     "TRIAL_OUTCOME_TYPE", "TrialOutcomeData", "demo_info_data", "demo_info_message",
     "float64_multi_array_message", "header_message", "header_stamp_ns", "joint_state_message",

@@ -13,12 +13,14 @@ JOINT_STATES_TOPIC = interfaces.JOINT_STATES
 SKELETON_TOPIC = interfaces.SKELETON
 DEMO_INFO_TOPIC = interfaces.DEMO_INFO
 TRIAL_OUTCOME_TOPIC = interfaces.TRIAL_OUTCOME
+TRACKED_POSE_TOPIC = interfaces.TRACKED_POSE
 
 JOINT_STATE_TYPE = "sensor_msgs/msg/JointState"
 SKELETON_TYPE = "lff_msgs/msg/Skeleton"
 DEMO_INFO_TYPE = "lff_msgs/msg/DemoInfo"
 TRIAL_OUTCOME_TYPE = "lff_msgs/msg/TrialOutcome"
 FLOAT64_MULTI_ARRAY_TYPE = "std_msgs/msg/Float64MultiArray"
+POSE_STAMPED_TYPE = "geometry_msgs/msg/PoseStamped"
 
 #: The type each well-known topic must have; a bag holding another type there is rejected.
 TOPIC_TYPES = {
@@ -26,8 +28,10 @@ TOPIC_TYPES = {
     SKELETON_TOPIC: SKELETON_TYPE,
     DEMO_INFO_TOPIC: DEMO_INFO_TYPE,
     TRIAL_OUTCOME_TOPIC: TRIAL_OUTCOME_TYPE,
+    TRACKED_POSE_TOPIC: POSE_STAMPED_TYPE,
 }
 
-#: DemoInfo.kind values: a person's kinesthetic or skeleton demonstration, or a robot trial of a
-#: learning session (trial bags carry a DemoInfo too, so a model can be rebuilt from bags alone).
-DEMO_KINDS = ("kinesthetic", "skeleton", "trial")
+#: DemoInfo.kind values: a person's kinesthetic or skeleton demonstration, a teaching device's
+#: tracked poses ("device", [HDM20]), or a robot trial of a learning session (trial bags carry a
+#: DemoInfo too, so a model can be rebuilt from bags alone).
+DEMO_KINDS = ("kinesthetic", "skeleton", "device", "trial")
