@@ -21,6 +21,12 @@ domain of its own (``--domain``; the loopback settings of env.sh):
    the NAO basket's refinement target (the task's start and end positions) and the skeleton
    demonstrator, stamps from a fixed origin. A throw whose bag lacks some of the frames sent is
    streamed again. Throws the refinement rejects are not shipped (listed).
+4. UR5 peg-in-hole teaching-device demonstrations ([HDM20]: 3 successful, 12 failed, 10 s each
+   at 5 Hz), in process (:func:`lff_teach.device_demo.record_device_demonstration`: the
+   teaching scene, the scripted person, the teach node's session in device mode), seeds from
+   :data:`FIRST_SEED` on for each kind until :data:`PEG_DEMOS` of it are judged as intended
+   (a success the monitor did not judge inserted, or an overshoot it did, is skipped and
+   printed). ``<out>/peg_in_hole/<kind>_<n>/``.
 3. NAO labels: each refined throw is executed by the NAO in the in-process Simulation
    (:func:`lff_teach.replay.replay`) and its bag relabelled with the verdict, failure mode and
    reward (``rewrite_demo_info``). ``<out>/nao_basket/actorNN_repR/``.
@@ -62,8 +68,9 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--out", type=Path, default=ROOT / "bags",
                         help="where the bags go (default: %(default)s)")
-    parser.add_argument("--tasks", nargs="+", default=[*WAM_TASKS, "nao_basket"],
-                        choices=[*WAM_TASKS, "nao_basket"], help="what to make (default: all)")
+    parser.add_argument("--tasks", nargs="+", default=[*WAM_TASKS, "nao_basket", "peg_in_hole"],
+                        choices=[*WAM_TASKS, "nao_basket", "peg_in_hole"],
+                        help="what to make (default: all)")
     parser.add_argument("--force", action="store_true",
                         help="replace existing <out>/<task>/ directories")
     parser.add_argument("--domain", type=int, default=100 + os.getpid() % 100,
@@ -220,6 +227,38 @@ def size(path: Path) -> int:
     return sum(p.stat().st_size for p in path.rglob("*") if p.is_file())
 
 
+PEG_DEMOS = {"success": 3, "overshoot_+x": 3, "overshoot_-x": 3, "overshoot_+y": 3,
+             "overshoot_-y": 3}
+"""Device demonstrations of each kind ([HDM20] Sect. IV-A)."""
+
+
+def peg_demonstrations(work: Path, destination: Path) -> list[str]:
+    """The 15 device demonstrations into ``destination``; one line per bag."""
+    from lff_teach.device_demo import record_device_demonstration
+
+    lines = []
+    for kind, wanted in PEG_DEMOS.items():
+        made, seed = 0, FIRST_SEED
+        while made < wanted:
+            if seed >= FIRST_SEED + 10 * wanted:
+                raise SystemExit(f"peg_in_hole {kind}: only {made} of {wanted} demonstrations "
+                                 f"judged as intended in {10 * wanted} seeds")
+            output = work / "peg" / f"{kind}_{seed}"
+            reply, outcome = record_device_demonstration(kind, seed, output)
+            if not reply.ok:
+                raise SystemExit(f"peg_in_hole {kind} seed {seed}: {reply.message}")
+            if outcome.success == (kind == "success"):
+                made += 1
+                target = destination / f"{kind}_{made}"
+                target.parent.mkdir(parents=True, exist_ok=True)
+                shutil.move(reply.bag_path, target)
+                lines.append(f"{target.name}: seed {seed}, {outcome.note}")
+            else:
+                lines.append(f"{kind} seed {seed} skipped, judged otherwise: {outcome.note}")
+            seed += 1
+    return lines
+
+
 def main(argv: list[str]) -> int:
     args = parse_args(argv)
     existing = [args.out / t for t in args.tasks if (args.out / t).exists()]
@@ -232,6 +271,11 @@ def main(argv: list[str]) -> int:
     staged = work / "bags"
     print(f"make_bags: DDS domain {args.domain}, work directory {work}", flush=True)
     for task in args.tasks:
+        if task == "peg_in_hole":
+            print("peg_in_hole: 15 teaching-device demonstrations (in process)", flush=True)
+            for line in peg_demonstrations(work, staged / task):
+                print(f"  {line}", flush=True)
+            continue
         if task == "nao_basket":
             print("nao_basket: 36 synthetic throws at 30 fps (about 2.5 min)", flush=True)
             for line in nao_throws(runner, staged / task):

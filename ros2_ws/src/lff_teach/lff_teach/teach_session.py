@@ -17,7 +17,7 @@ A take
   (geometry_msgs/PoseStamped on ``pose_topic``) are kept at ``sample_rate`` (a pose whose
   header stamp is at least one sample period, less 1 %, after the last kept one) and go into
   the bag byte for byte on :data:`~lff_common.bags.TRACKED_POSE_TOPIC`; DemoInfo ``kind``
-  device, ``joints`` empty.
+  device, ``joints`` :data:`DEVICE_COORDINATES` (the coordinates demonstrated).
 - Skeleton: each /skeleton frame is decoded and mapped to NAO right-arm joints
   (:data:`NAO_ARM_JOINTS`); frames the tracker got wrong (a missing, non-finite, low-confidence
   or collapsed arm joint), malformed messages and frames not newer than the last one are dropped
@@ -54,6 +54,7 @@ from lff_common.bags import (DEMO_INFO_TOPIC, DEMO_INFO_TYPE, JOINT_STATE_TYPE,
                              demo_info_message, joint_state_message, label_bag, seconds_to_ns,
                              skeleton_frame)
 from lff_common.bags.messages import NANOSECONDS, header_stamp_ns
+from lff_common.bags.poses import DEVICE_COORDINATES
 from lff_common.bags.reader import decode_cdr
 from lff_teach.refinement import THROW_JOINT, RefinementError, ThrowRefinement, refine_throw
 from lff_teach.skeleton import ArmAngles, track_right_arm
@@ -254,7 +255,8 @@ class TeachSession:
                 return Reply(False, f"cannot record into {self.output_dir}: {exc}")
             self._take = _Take(recorder=recorder, task=task, demonstrator=demonstrator,
                                label=label, failure_mode=failure_mode, note=note,
-                               joints=(THROW_JOINT,) if self.config.mode == "skeleton" else ())
+                               joints=(THROW_JOINT,) if self.config.mode == "skeleton" else
+                               DEVICE_COORDINATES if self.config.mode == "device" else ())
             labelled = f", labelled {label}{' ' + failure_mode if failure_mode else ''}" \
                 if label else ", not labelled yet"
             return Reply(True, f"recording {self.config.mode} demonstration of {task} into "

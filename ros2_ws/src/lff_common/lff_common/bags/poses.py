@@ -3,7 +3,8 @@ motion capture's pose of a robot's tool, on :data:`TRACKED_POSE_TOPIC` as
 geometry_msgs/PoseStamped.
 
 A device bag holds the poses (header stamps: the samples' times) and one /lff/demo_info with
-``kind`` ``"device"`` and empty ``joints``: the demonstration is a pose, not joint angles.
+``kind`` ``"device"`` and ``joints`` naming the tip's coordinates (``tip_x``, ``tip_y``,
+``tip_z``): the demonstration is a pose, not joint angles.
 """
 from __future__ import annotations
 
@@ -21,6 +22,8 @@ from lff_common.bags.messages import _type, demo_info_data, header_message, time
 from lff_common.bags.reader import read_bag
 from lff_common.bags.records import DemoInfoData
 
+#: DemoInfo.joints of a device demonstration: the tip's coordinates it demonstrates.
+DEVICE_COORDINATES = ("tip_x", "tip_y", "tip_z")
 #: The frame of the tracked poses: the simulated world (the robot's base on the floor).
 WORLD_FRAME = "world"
 

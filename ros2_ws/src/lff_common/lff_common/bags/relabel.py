@@ -9,9 +9,11 @@ from pathlib import Path
 
 from rosbags.interfaces import ConnectionExtRosbag2
 
-from lff_common.bags.layout import DEMO_INFO_TOPIC, DEMO_INFO_TYPE
+from lff_common.bags.layout import (DEMO_INFO_TOPIC, DEMO_INFO_TYPE, JOINT_STATES_TOPIC,
+                                   TRACKED_POSE_TOPIC)
 from lff_common.bags.messages import demo_info_message
-from lff_common.bags.reader import open_reader, read_demo_bag
+from lff_common.bags.poses import DEVICE_COORDINATES, PoseBag, read_pose_bag
+from lff_common.bags.reader import DemoBag, open_reader, read_bag, read_demo_bag
 from lff_common.bags.records import DemoInfoData
 from lff_common.bags.recorder import QOS_LATCHED, BagRecorder
 
@@ -42,9 +44,12 @@ def rewrite_demo_info(path: str | PathLike[str], info: DemoInfoData) -> Path:
     """
     if not isinstance(info, DemoInfoData):
         raise ValueError(f"info must be a DemoInfoData, got {type(info).__name__}")
-    demo = read_demo_bag(path)
-    demo.select(info.joints)
-    bag_path = demo.path
+    if info.kind == "device":  # a teaching device's poses, no /joint_states
+        bag_path = read_pose_bag(path).path
+    else:
+        demo = read_demo_bag(path)
+        demo.select(info.joints)
+        bag_path = demo.path
     with BagRecorder(bag_path, overwrite=True) as bag, open_reader(bag_path) as (reader, _):
         label_time = None
         end = 0
@@ -64,6 +69,15 @@ def rewrite_demo_info(path: str | PathLike[str], info: DemoInfoData) -> Path:
         bag.write_message(DEMO_INFO_TOPIC, end if label_time is None else label_time,
                           demo_info_message(info))
     return bag_path
+
+
+def _labelled_bag(path: str | PathLike[str]) -> DemoBag | PoseBag:
+    """The bag as a device demonstration when it holds tracked poses and no joint states,
+    else as a demonstration of joint states."""
+    topics = read_bag(path, topics=[TRACKED_POSE_TOPIC, JOINT_STATES_TOPIC]).messages
+    if topics.get(TRACKED_POSE_TOPIC) and not topics.get(JOINT_STATES_TOPIC):
+        return read_pose_bag(path)
+    return read_demo_bag(path)
 
 
 UNKNOWN = "unknown"
@@ -91,13 +105,17 @@ def label_bag(path: str | PathLike[str], *, success: bool, failure_mode: str = "
     BagError, ValueError
         the bag does not read, lacks a joint, or the label is invalid
     """
-    bag = read_demo_bag(path)
+    bag = _labelled_bag(path)
     fields = dict(labelled=True, success=success, failure_mode=failure_mode, reward=reward,
                   stamp=stamp)
     given = {"task": task, "robot": robot, "joints": tuple(joints), "demonstrator": demonstrator,
              "note": note}
     if bag.info is not None:
         info = replace(bag.info, **fields, **{k: v for k, v in given.items() if v})
+    elif isinstance(bag, PoseBag):
+        info = DemoInfoData(task=task or UNKNOWN, robot=robot or UNKNOWN,
+                            joints=tuple(joints) or DEVICE_COORDINATES,
+                            demonstrator=demonstrator, note=note, kind="device", **fields)
     else:
         info = DemoInfoData(task=task or UNKNOWN, robot=robot or UNKNOWN,
                             joints=tuple(joints) or tuple(bag.joint_states.names),

@@ -53,6 +53,10 @@ BORE_OUTER = 0.06
 """The block's radius around the hole [m]."""
 WORKSPACE = (0.05, 0.05, 0.08)
 """Bounds [m] of the tip's offset from the hole's bottom in x, y (either side) and z (above)."""
+FLANGE_TO_TIP = 0.19
+"""How far the peg's tip hangs below the flange (tool0) with the wrist at rest [m]."""
+HOLE_BOTTOM = (HOLE_AXIS[0], HOLE_AXIS[1], HOLE_TOP - HOLE_DEPTH)
+"""The centre of the hole's bottom [m]: the tip's goal."""
 START_TIP = (0.5, 0.08, 0.15)
 """Where the peg's tip starts [m]: 30 mm to -y of the hole's axis, 20 mm above the block."""
 #: UR5 joints at the start (tool0 0.19 m above START_TIP, pointing down as at home), from
