@@ -158,3 +158,19 @@ def test_the_learner_node_fits_from_the_shipped_bags(ros, launch, tmp_path):
         assert status.fitted and status.method == method
         assert list(status.joints) == [get_task(task_name).joint]
         assert list(status.merged_bags) == bags and status.n_components >= 1
+
+
+def test_the_peg_in_hole_device_demonstrations_are_those_of_hdm20():
+    """[HDM20] Sect. IV-A: 15 demonstrations of 10 s at 5 Hz, 3 successful and 12 failed (three
+    overshoots in each of four directions), labelled by the task monitor."""
+    from lff_common.bags import read_pose_bag
+
+    bags = bags_of("peg_in_hole")
+    assert len(bags) == 15
+    infos = [read_pose_bag(b) for b in bags]
+    assert sum(i.info.success for i in infos) == 3
+    modes = sorted(i.info.failure_mode for i in infos if not i.info.success)
+    assert modes == sorted([f"overshoot_{d}" for d in ("+x", "-x", "+y", "-y")] * 3)
+    for bag in infos:
+        assert bag.info.kind == "device" and bag.info.robot == "ur5"
+        assert len(bag.stamps) == 51 and np.allclose(np.diff(bag.stamps), 0.2)

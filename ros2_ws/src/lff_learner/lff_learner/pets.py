@@ -162,7 +162,7 @@ class CEMPlanner:
         self.model = model
         self.reward = reward
         self.settings = settings
-        bound = np.broadcast_to(np.asarray(action_bound, dtype=float), (model.action_dim,))
+        bound = np.broadcast_to(np.asarray(action_bound, dtype=float), (model.action_dim,)).copy()
         if not np.all(np.isfinite(bound) & (bound > 0)):
             raise ValueError(f"action_bound must be positive and finite, got {action_bound}")
         self.bound = torch.as_tensor(bound, dtype=torch.float32)
@@ -238,7 +238,8 @@ class Eq15Reward:
                                     dtype=torch.float32)
         self.eps = validation.positive(eps, "eps")
         self.position_weight = torch.as_tensor(
-            np.broadcast_to(np.asarray(position_weight, dtype=float), (3,)), dtype=torch.float32)
+            np.broadcast_to(np.asarray(position_weight, dtype=float), (3,)).copy(),
+            dtype=torch.float32)
         self.action_weight = validation.positive(action_weight, "action_weight", allow_zero=True)
 
     def __call__(self, states: torch.Tensor, actions: torch.Tensor,

@@ -14,8 +14,9 @@
     mode: lockstep
     # control rate: one command / one /joint_states per period [Hz]
     rate: 500.0
-    # MuJoCo timestep; 1/rate must be a whole multiple [s]
-    timestep: 0.002
+    # MuJoCo timestep; 1/rate must be a whole multiple; 0: the task's (peg_in_hole 0.0005), else
+    # 0.002 [s]
+    timestep: 0.0
     # joints commanded by command_topic, in command order; empty: the task's but its teach joints
     # (no task: every servoed joint that is not a teach joint)
     controlled_joints: []

@@ -10,18 +10,22 @@ PegInHole.edit_scene), rotated so that this file's frame is the world's at the t
 The wrist (5 DOF, springs and dampers, passive: no actuator):
   - a rigid mount (25 mm) on the flange, then the compliant body, whose joints sit at the
     wrist's compliance centre 40 mm below the flange:
-      x, y     slides   stiffness 1500 N/m, damping 25 N s/m, range +-5 mm
+      x, y     slides   stiffness 3000 N/m, damping 35 N s/m, range +-5 mm
       z        slide    stiffness 3000 N/m, damping 35 N s/m, range +-5 mm
-      rx, ry   hinges  stiffness 4 N m/rad, damping 0.1 N m s/rad, range +-0.3 rad
-    (yaw about the peg's axis is left rigid: a round peg does not care);
-  - moving mass 0.9 kg (compliant housing 0.25, gripper 0.6, peg 0.05): lateral natural
-    frequency about 6.5 Hz, axial 9 Hz, tilt 4 Hz, each damping ratio about 0.4-0.5;
+      rx, ry   hinges   stiffness 12 N m/rad, damping 0.2 N m s/rad, range +-0.3 rad
+    (yaw about the peg's axis is left rigid: a round peg does not care); stiff limits
+    (solreflimit 0.002 s) stand for the housing's end stops;
+  - moving mass 0.9 kg (compliant housing 0.25, gripper 0.6, peg 0.05): translations about
+    9 Hz with damping ratio 0.34;
   - gravcomp="1": the wrist's preloaded springs carry the gripper's weight, so its rest pose
     is the springs' zero (the arm's motors carry the weight through actuatorgravcomp).
-  A push of 1 N sideways at the peg's tip tilts it about 1.9 deg and slides it 0.7 mm: about
-  5 mm at the tip. That is the point: on contact the peg tilts and slides instead of jamming.
+  The tip is 0.15 m below the compliance centre: a push of 1 N sideways at the tip tilts the
+  peg 0.7 deg and slides it 0.3 mm, about 2.2 mm at the tip; pressed onto the block with
+  friction 0.3 it trails the flange by millimetres. On contact the peg tilts and slides instead
+  of jamming. (A softer first choice, 1500 N/m and 4 N m/rad, left the tip 3-6 mm behind a
+  flange sliding on the block, never reaching the hole: lff_sim_bridge README, "Peg in hole".)
 The gripper: a palm and two fingers (boxes) closed on the peg; the peg is a cylinder of radius
-5 mm, 50 mm long, 30 mm of it below the fingertips, flat-ended (no chamfer). Site peg_tip is the
+5 mm, 50 mm long, 30 mm of it below the fingertips (the tip 0.19 m below the flange), flat-ended (no chamfer). Site peg_tip is the
 centre of its end face: what the motion capture tracks (the task's tracked site).
 -->
 <mujoco model="soft_wrist">

@@ -4,7 +4,7 @@
 # An empty list means "the default" that the description gives.
 /**:
   ros__parameters:
-    # what is recorded (one of: kinesthetic, skeleton)
+    # what is recorded (one of: kinesthetic, skeleton, device)
     mode: kinesthetic
     # kinesthetic: the joints demonstrated, in the learner's order (DemoInfo.joints); empty: every
     # joint of the first /joint_states message. Skeleton mode records RShoulderPitch
@@ -13,7 +13,7 @@
     output_dir: demos
     # DemoInfo.task when StartDemo.task is empty (then one of the two is needed)
     task: ""
-    # DemoInfo.robot; empty: wam (kinesthetic), nao (skeleton)
+    # DemoInfo.robot; empty: wam (kinesthetic), nao (skeleton), ur5 (device)
     robot: ""
     # DemoInfo.demonstrator when StartDemo gives none
     demonstrator: ""
@@ -21,6 +21,11 @@
     state_topic: /joint_states
     # skeleton input (lff_msgs/Skeleton)
     skeleton_topic: /skeleton
+    # device input: the teaching device tip's tracked pose (geometry_msgs/PoseStamped)
+    pose_topic: /lff/tracked_pose
+    # device mode: the rate poses are recorded at ([HDM20]: 5 Hz); a pose is kept when its stamp is
+    # at least 1/sample_rate after the last kept one [Hz]
+    sample_rate: 5.0
     # skeleton mode: each usable frame mapped to NAO joints
     view_topic: ~/nao_joint_states
     # throw refinement: elbow roll where the kept extension starts [rad]

@@ -1,0 +1,121 @@
+"""PETS ([HDM20] Eqs. 11-15): the ensemble learns known dynamics, CEM plans the optimum of a
+known model, Eq. 15's terms, the agent refuses bad states; the reference from device
+demonstrations (low-pass, PC-GMM + GMR over time, refused bags)."""
+import math
+
+import numpy as np
+import pytest
+import torch
+
+from lff_common.bags import (BagError, DemoInfoData, POSE_STAMPED_TYPE, TRACKED_POSE_TOPIC,
+                             BagRecorder, demo_info_message, pose_stamped_message)
+from lff_learner.pets import CEMPlanner, CEMSettings, Ensemble, Eq15Reward
+from lff_learner.reference import DeviceDemo, fit_reference, load_device_demos, lowpass
+
+torch.set_num_threads(1)
+
+
+def _linear_data(n=200, seed=0):
+    rng = np.random.default_rng(seed)
+    s = rng.uniform(-10, 10, (n, 2))
+    u = rng.uniform(-1, 1, (n, 2))
+    return s, u, s + 0.5 * u
+
+
+def test_ensemble_learns_known_dynamics():
+    s, u, s1 = _linear_data()
+    model = Ensemble(2, 2, members=3, hidden=32, seed=0)
+    mse = model.fit(s, u, s1, epochs=40, rng=np.random.default_rng(0))
+    assert mse < 0.05
+    with torch.no_grad():
+        pred = model(torch.tensor([[[1.0, 2.0]]]).expand(3, 1, 2),
+                     torch.tensor([[[1.0, -1.0]]]).expand(3, 1, 2))
+    assert torch.allclose(pred, torch.tensor([1.5, 1.5]), atol=0.15)
+
+
+def test_cem_plans_towards_the_reward_of_a_known_model():
+    s, u, s1 = _linear_data()
+    model = Ensemble(2, 2, members=2, hidden=32, seed=1)
+    model.fit(s, u, s1, epochs=40, rng=np.random.default_rng(1))
+    target = torch.tensor([3.0, -2.0])
+
+    def reward(states, actions, steps):
+        return -torch.sum((states - target) ** 2, dim=-1)
+
+    planner = CEMPlanner(model, reward, 1.0, CEMSettings(candidates=100, elites=20), seed=0)
+    action = planner.plan(np.zeros(2), 0)
+    assert action[0] > 0.5 and action[1] < -0.5       # straight towards the target, bounded
+    assert np.all(np.abs(action) <= 1.0)
+    with pytest.raises(ValueError, match="state"):
+        planner.plan(np.array([np.nan, 0.0]), 0)
+
+
+def test_eq15_reward_terms():
+    reward = Eq15Reward(np.array([[0.0, 0.0, 10.0], [0.0, 0.0, 0.0]]), np.zeros(2), eps=2.0)
+    states = np.array([[[3.0, 0.0, 10.0], [1.0, 0.0, 4.0]]])
+    actions = np.array([[[0.0, 0.0, 10.0], [0.0, 0.0, 10.0]]])
+    r = reward.numpy(states, actions, np.array([0, 1]))
+    assert r[0, 0] == pytest.approx(-9.0 - 0.01 * 100.0)   # far from the goal: u_z penalised
+    assert r[0, 1] == pytest.approx(-(1.0 + 16.0))          # within eps: not
+    assert reward.numpy(states, actions, np.array([5, 9]))[0, 0] == pytest.approx(
+        -(9.0 + 100.0) - 1.0)                               # beyond the reference: its last row
+    with pytest.raises(ValueError, match="settings|candidates|elites"):
+        CEMSettings(candidates=10, elites=20)
+
+
+def test_lowpass_is_zero_phase():
+    t = np.arange(0, 10, 0.2)
+    slow = np.sin(2 * np.pi * 0.2 * t)[:, None]
+    noisy = slow + 0.2 * np.sin(2 * np.pi * 2.4 * t)[:, None]
+    filtered = lowpass(noisy, 5.0)
+    assert np.max(np.abs(filtered - slow)[5:-5]) < 0.1     # no lag, the 2.4 Hz term gone
+    with pytest.raises(ValueError, match="cutoff"):
+        lowpass(noisy, 3.0, cutoff=2.0)
+
+
+def _demo(kind_success, offset, seed):
+    rng = np.random.default_rng(seed)
+    t = np.arange(0, 10, 0.2)
+    s = np.clip(t / 8.0, 0, 1)
+    path = np.column_stack([offset * s, -0.03 * (1 - s), 0.04 * (1 - s)])
+    return DeviceDemo(t, path + rng.normal(0, 2e-4, path.shape), kind_success, "", f"d{seed}")
+
+
+def test_reference_follows_success_components_only():
+    demos = [_demo(True, 0.0, 1), _demo(True, 0.0, 2),
+             _demo(False, 0.015, 3), _demo(False, -0.015, 4)]
+    times = np.arange(0, 10, 0.2)
+    ref = fit_reference(demos, times, seed=0, n_sweeps=8)
+    assert ref.model.success.any() and (~ref.model.success).any()
+    late = times > 7.0
+    assert np.all(np.abs(ref.positions[late, 0]) < 0.005)  # not pulled to the overshoots
+    with pytest.raises(ValueError, match="successful"):
+        fit_reference(demos[2:], times, seed=0)
+
+
+def _bag(path, info):
+    with BagRecorder(path) as bag:
+        bag.add_topic(TRACKED_POSE_TOPIC, POSE_STAMPED_TYPE)
+        for k in range(20):
+            bag.write_message(TRACKED_POSE_TOPIC, k * 200_000_000 + 1, pose_stamped_message(
+                [0.5, 0.1, 0.15 - 0.001 * k], [1, 0, 0, 0], stamp=0.2 * k))
+        if info is not None:
+            bag.add_topic("/lff/demo_info", "lff_msgs/msg/DemoInfo")
+            bag.write_message("/lff/demo_info", 5_000_000_000, demo_info_message(info))
+    return str(path)
+
+
+def test_device_bags_of_the_wrong_robot_or_without_a_label_are_refused(tmp_path):
+    label = dict(task="peg_in_hole", joints=("tip_x", "tip_y", "tip_z"), kind="device",
+                 labelled=True, success=True)
+    good = _bag(tmp_path / "good", DemoInfoData(robot="ur5", **label))
+    assert len(load_device_demos([good], task="peg_in_hole", robot="ur5")[0].stamps) == 20
+    cases = {"robot 'wam'": DemoInfoData(robot="wam", **label),
+             "not labelled": DemoInfoData(robot="ur5", **{**label, "labelled": False,
+                                                          "success": False}),
+             "no /lff/demo_info": None}
+    for reason, info in cases.items():
+        path = _bag(tmp_path / reason.replace(" ", "_").replace("'", "").replace("/", ""),
+                    info)
+        with pytest.raises(BagError, match=reason):
+            load_device_demos([path], task="peg_in_hole", robot="ur5")
