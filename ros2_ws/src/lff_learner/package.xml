@@ -14,12 +14,14 @@
   <exec_depend>lff_common</exec_depend>
   <!-- in-process sessions run its Simulation; the demo asks its task registry for the robot -->
   <exec_depend>lff_sim_bridge</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <!-- torch (PETS) comes from PyPI: requirements/tools.in -->
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -129,3 +129,40 @@ TRIAL_MANAGER = params.ParameterTable(interfaces.TRIAL_MANAGER_NODE, [
                   "away", unit="s", above=0.0),
 ])
 """The trial manager node (``ros2 run lff_learner trial_manager``)."""
+
+PETS = params.ParameterTable("pets", [
+    params.string("condition", "success_failure", "the reward's reference: PC-GMM + GMR of "
+                  "both kinds of demonstrations, of the successful ones only, or none (the "
+                  "hole's position) ([HDM20] Sect. IV)",
+                  choices=("success_failure", "success_only", "no_demo")),
+    params.strings("demo_bags", "the teaching-device demonstration bags (not needed for "
+                   "no_demo)"),
+    params.integer("seed", 1, "the session's seed (PC-GMM, ensemble, planner, exploration)",
+                   minimum=0),
+    params.integer("episodes", 10, "learning episodes ([HDM20]: 10)", minimum=1),
+    params.integer("random_episodes", 1, "exploration episodes with random actions first",
+                   minimum=0),
+    params.integer("steps", 50, "plans per episode (10 s at 5 Hz)", minimum=1),
+    params.double("control_rate", 5.0, "plans per second ([HDM20]: 5 Hz)", unit="Hz",
+                  above=0.0),
+    params.double("servo_rate", 100.0, "the sim's control rate: one joint-velocity command per "
+                  "state", unit="Hz", above=0.0),
+    params.double("action_bound", 20.0, "largest flange velocity per axis", unit="mm/s",
+                  above=0.0),
+    params.double("eps", 2.0, "x-y distance beyond which Eq. 15 penalises u_z", unit="mm",
+                  above=0.0),
+    params.integer("epochs", 50, "ensemble training passes per episode", minimum=1),
+    params.integer("pcgmm_sweeps", 30, "Gibbs sweeps of the PC-GMM", minimum=1),
+    params.integer("candidates", 300, "CEM candidates I", minimum=2),
+    params.integer("iterations", 5, "CEM iterations L", minimum=1),
+    params.integer("elites", 100, "CEM elites J", minimum=1),
+    params.integer("horizon", 3, "planning horizon H", minimum=1),
+    params.string("sim_node", interfaces.SIM_NODE, "the sim bridge node's name",
+                  allow_empty=False),
+    params.string("state_topic", interfaces.JOINT_STATES, "joint states in", allow_empty=False),
+    params.string("pose_topic", interfaces.TRACKED_POSE, "the tracked tip pose in",
+                  allow_empty=False),
+    params.string("command_topic", interfaces.VELOCITY_COMMANDS, "joint velocities out",
+                  allow_empty=False),
+])
+"""The PETS controller node (``ros2 run lff_learner pets``)."""

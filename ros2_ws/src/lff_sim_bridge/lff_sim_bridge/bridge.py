@@ -158,6 +158,10 @@ class SimBridge:
 
     # -- what the node reads -------------------------------------------------------------------
 
+    def tracked_pose(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """The task's tracked site's pose (position [m], quaternion w, x, y, z), or None."""
+        return self._sim.tracked_pose()
+
     @property
     def joint_names(self) -> tuple[str, ...]:
         """The reported joints (fixed by the robot, whatever the task)."""

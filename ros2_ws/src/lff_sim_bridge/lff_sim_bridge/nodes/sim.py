@@ -4,7 +4,9 @@
 parameters in :data:`~lff_sim_bridge.config.PARAMETERS` and config/sim.yaml).
 
 - publishes ``/joint_states`` (sensor_msgs/JointState, every reported joint, position, velocity
-  and effort, stamped with sim time) at every control period, ``/clock`` with it when
+  and effort, stamped with sim time) at every control period, ``/lff/tracked_pose``
+  (geometry_msgs/PoseStamped, the motion capture of the task's tracked site, before each
+  /joint_states, same stamp) when the task has one, ``/clock`` with it when
   ``publish_clock``, and ``/lff/trial_outcome`` (lff_msgs/TrialOutcome, label_source "auto",
   :data:`lff_common.interfaces.OUTCOME_QOS`) once per trial when the task's verdict is in;
 - subscribes ``command_topic`` (std_msgs/Float64MultiArray [rad/s] in controlled_joints order)
@@ -23,6 +25,7 @@ import sys
 import numpy as np
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
+from geometry_msgs.msg import PoseStamped
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import SetBool
@@ -63,6 +66,10 @@ class SimBridgeNode(Node):
         for field in ("position", "velocity", "effort"):
             setattr(self._state, field, array.array("d", bytes(8 * len(names))))
             self._arrays.append(np.frombuffer(getattr(self._state, field), dtype=float))
+        self._pose = PoseStamped()
+        self._pose.header.frame_id = "world"
+        self._pose_pub = self.create_publisher(PoseStamped, interfaces.TRACKED_POSE,
+                                               profile(interfaces.STREAM))
         self._clock = Clock()
         self._state_pub = self.create_publisher(JointState, interfaces.JOINT_STATES,
                                                 profile(interfaces.STREAM))
@@ -104,6 +111,13 @@ class SimBridgeNode(Node):
         sec, nanosec = divmod(stamp_ns, NS_PER_S)
         stamp = self._state.header.stamp
         stamp.sec, stamp.nanosec = sec, nanosec
+        tracked = self._bridge.tracked_pose()
+        if tracked is not None:  # before the joint state it goes with
+            self._pose.header.stamp.sec, self._pose.header.stamp.nanosec = sec, nanosec
+            p, q = self._pose.pose.position, self._pose.pose.orientation
+            p.x, p.y, p.z = (float(v) for v in tracked[0])
+            q.w, q.x, q.y, q.z = (float(v) for v in tracked[1])
+            self._pose_pub.publish(self._pose)
         position, velocity, effort = self._arrays
         position[:] = state.position
         velocity[:] = state.velocity
