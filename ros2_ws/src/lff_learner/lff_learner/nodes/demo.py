@@ -9,6 +9,7 @@ process it started is stopped when it ends, also on Ctrl-C (which cancels the se
     ros2 run lff_learner demo --task basket --method balanced --seed 3
     ros2 run lff_learner demo --labels human                   # you label each trial here
     ros2 run lff_learner demo --realtime                       # the sim at wall-clock rate
+    ros2 run lff_learner demo --task peg_in_hole --method pets  # [HDM20]'s PETS on the UR5
 """
 from __future__ import annotations
 
@@ -40,8 +41,12 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--task", default="flipup", choices=task_names(),
                     help="task scene (default: flipup)")
-    ap.add_argument("--method", default="dmm", choices=METHODS,
-                    help="dmm (Donut Mixture Model), mean (GMR baseline) or balanced")
+    ap.add_argument("--method", default="dmm", choices=(*METHODS, "pets"),
+                    help="dmm (Donut Mixture Model), mean (GMR baseline), balanced, or pets "
+                    "(peg_in_hole: PC-GMM reference + PETS, [HDM20])")
+    ap.add_argument("--condition", default="success_failure",
+                    choices=("success_failure", "success_only", "no_demo"),
+                    help="pets: the reference's demonstrations (default: success_failure)")
     ap.add_argument("--labels", default="auto", choices=LABEL_MODES,
                     help="auto: the sim's task monitor labels trials; human: you do, here")
     ap.add_argument("--reward", action="store_true",
@@ -57,8 +62,54 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     return ap.parse_args(argv)
 
 
+def run_pets_demo(opts: argparse.Namespace) -> int:
+    """The sim bridge and the pets node: one PETS session, a line per episode."""
+    if opts.task != "peg_in_hole":
+        print("--method pets runs the peg_in_hole task only", file=sys.stderr)
+        return ExitCode.NOT_DONE
+    bags = opts.demo_bags or sorted(str(p) for p in (Path.cwd() / "bags" / "peg_in_hole")
+                                    .iterdir() if p.is_dir())
+    log_dir = Path(opts.session_dir or f"sessions/peg_in_hole_pets_seed{opts.seed}_"
+                   f"{datetime.now():%Y%m%d-%H%M%S}").resolve() / "logs"
+    print(f"lff demo: peg_in_hole on the UR5 with PETS ({opts.condition}), seed {opts.seed}, "
+          f"{len(bags)} demonstration bags; node logs in {log_dir}", flush=True)
+    t0 = time.monotonic()
+    with ProcessGroup(log_dir=log_dir) as group:
+        try:
+            group.start("sim", ros2_run("lff_sim_bridge", "sim", {
+                "robot": "ur5", "task": "peg_in_hole", "rate": 100.0,
+                "lockstep_timeout": 60.0, "seed": opts.seed}))
+            pets = group.start("pets", ros2_run("lff_learner", "pets", {
+                "condition": opts.condition, "seed": opts.seed, "demo_bags": bags}))
+            shown = 0
+            while pets.running() or shown < len(_episode_lines(pets)):
+                lines = _episode_lines(pets)
+                for line in lines[shown:]:
+                    print(f"{line}   {time.monotonic() - t0:6.1f} s elapsed", flush=True)
+                shown = len(lines)
+                if pets.running():
+                    time.sleep(0.2)
+            status = pets.poll()
+        except KeyboardInterrupt:
+            print("\ninterrupted: stopping every node", flush=True)
+            return ExitCode.INTERRUPTED
+    if status not in (ExitCode.DONE, ExitCode.NOT_AS_INTENDED):
+        print(pets.log_text(4000), file=sys.stderr)
+    print("the last episode inserted the peg" if status == ExitCode.DONE else
+          "the last episode did not insert the peg" if status == ExitCode.NOT_AS_INTENDED else
+          "the session could not run", flush=True)
+    return status
+
+
+def _episode_lines(proc) -> list[str]:
+    return [line.split("]: ", 1)[1] for line in proc.log_text().splitlines()
+            if "[pets]: episode" in line]
+
+
 def main(args: list[str] | None = None) -> None:
     opts = parse_args((sys.argv if args is None else args)[1:])
+    if opts.method == "pets":
+        sys.exit(run_pets_demo(opts))
     session_dir = Path(opts.session_dir or
                        f"sessions/{opts.task}_{opts.method}_seed{opts.seed}_"
                        f"{datetime.now():%Y%m%d-%H%M%S}").resolve()
