@@ -15,6 +15,7 @@
   <!-- the demonstrators and the replay use the task API and the Simulation -->
   <exec_depend>lff_sim_bridge</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

@@ -23,6 +23,7 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.time import Time
+from geometry_msgs.msg import PoseStamped
 from sensor_msgs.msg import JointState
 
 from lff_msgs.msg import Skeleton
@@ -66,6 +67,11 @@ class TeachNode(Node):
             self.create_subscription(JointState, state_topic, self._on_state, STATE_QOS,
                                      raw=True)
             source = state_topic
+        elif self.config.mode == "device":
+            self.create_subscription(PoseStamped, c.pose_topic,
+                                     lambda data: self.session.on_pose(data, self.now_ns()),
+                                     STATE_QOS, raw=True)
+            source = c.pose_topic
         else:
             self._view = self.create_publisher(JointState, view_topic, VIEW_QOS)
             self.create_subscription(Skeleton, skeleton_topic, self._on_skeleton, SKELETON_QOS,
