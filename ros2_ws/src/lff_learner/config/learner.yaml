@@ -32,8 +32,8 @@
     # DMM maximiser: bfgs (with Start Check and Multi-way search, [MRM13]) or gradient (plain
     # gradient ascent, [GB12]) (one of: bfgs, gradient)
     optimizer: bfgs
-    # first velocity of a trajectory: random (a draw from the conditional GMM, [GB12] Algorithm 1)
-    # or mean (the GMR mean, [GB11]) (one of: mean, random)
+    # first velocity of a trajectory: random (a draw from the DMM itself, [GB12] Algorithm 1) or
+    # mean (the GMR mean, [GB11]) (one of: mean, random)
     first_step: random
     # when Multi-way search runs (one of: first, always, never)
     multiway: first

@@ -57,7 +57,7 @@ LEARNER = params.ParameterTable(interfaces.LEARNER_NODE, [
                   "search, [MRM13]) or gradient (plain gradient ascent, [GB12])",
                   choices=OPTIMIZERS),
     params.string("first_step", "random", "first velocity of a trajectory: random (a draw "
-                  "from the conditional GMM, [GB12] Algorithm 1) or mean (the GMR mean, "
+                  "from the DMM itself, [GB12] Algorithm 1) or mean (the GMR mean, "
                   "[GB11])", choices=FIRST_STEPS),
     params.string("multiway", "first", "when Multi-way search runs", choices=MULTIWAY),
     params.double("alpha", 0.5, "Balanced Mean mixing ratio (weight of the first class, "

@@ -74,6 +74,39 @@ class DonutFamily:
         return value, slope
 
 
+    def sample(self, weights: np.ndarray, means: np.ndarray, cholesky: np.ndarray, r_a: float,
+               r_b: float, rng: np.random.Generator) -> np.ndarray:
+        """One draw from the donut mixture sum_k w_k D(x | mu_k, S_k) at radii (r_a, r_b).
+
+        Rejection sampling, as [GB12] Eq. 20 samples its MultiDonut: a donut is at most g times
+        its wide Gaussian, D_k(x) <= g N(x | mu_k, S_k / r_a^2), so a component k drawn by
+        weight and a point from that Gaussian is kept with probability D_k(x) / (g N) = 1 - t(q)
+        (the ``t`` of :meth:`log_profile`); the kept points follow the mixture exactly and half
+        the proposals are kept (1/g) whatever the mixture.
+
+        Parameters
+        ----------
+        weights : (K,) component weights, summing to 1
+        means : (K, D) component centres
+        cholesky : (K, D, D) lower Cholesky factors of the base covariances S_k
+        r_a, r_b : the donut's radii (:meth:`radii`)
+        rng : the draws' generator
+
+        Returns
+        -------
+        (D,) the draw
+        """
+        d = self.n_dims
+        log_scale = self._log_c + d * math.log(r_b / r_a)
+        spread = 0.5 * (r_b * r_b - r_a * r_a)
+        while True:
+            k = rng.choice(len(weights), p=weights)
+            z = rng.standard_normal(d) / r_a
+            q = float(z @ z)  # (x - mu)^T S^-1 (x - mu) for x = mu + L z
+            if rng.random() >= math.exp(log_scale - spread * q):
+                return means[k] + cholesky[k] @ z
+
+
 def _family(n_dims: int, eps: float, gamma: float, lambda_max: float) -> DonutFamily:
     eps = float(eps)
     if not 0.0 <= eps <= 1.0:

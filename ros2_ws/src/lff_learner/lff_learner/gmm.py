@@ -12,6 +12,7 @@ from __future__ import annotations
 from typing import Any, Iterable
 
 import numpy as np
+from scipy import linalg
 
 from .conditional import LOG_2PI, ConditionalMixture, GaussianConditioner
 from .kmeans import weighted_kmeans
@@ -37,7 +38,9 @@ class GaussianMixture:
     reg_covar : ridge added to the diagonal of every covariance, relative to the weighted variance
         of that data dimension (on standardised data it equals scikit-learn's absolute
         ``reg_covar``); it keeps a cluster of identical points from making a covariance singular
-        and makes the fit equivariant to rescaling a dimension
+        and makes the fit equivariant to rescaling a dimension. It is fixed by the first fit
+        (``covariance_floor_``): a fit warm-started from a model (``init``) adds that model's
+        floor, in absolute units, never one measured anew on the data it is given
     tol : EM stops when the weighted mean log-likelihood per unit weight [nats] changes by less
         than this between iterations (0: run ``max_iter`` iterations)
     max_iter : cap on EM iterations per initialisation
@@ -59,6 +62,8 @@ class GaussianMixture:
     total_weight_ : sum of the fitted data's weights (N_eff of the BIC)
     n_points_ : number of fitted points with positive weight
     n_features_in_ : d
+    covariance_floor_ : (d,) the ridge on the diagonal of every covariance [data units^2];
+        None for a mixture made from parameters without one
     """
 
     def __init__(self, n_components: int = 1, *, reg_covar: float = 1e-6, tol: float = 1e-3,
@@ -80,7 +85,7 @@ class GaussianMixture:
 
     @classmethod
     def from_parameters(cls, weights: object, means: object, covariances: object,
-                        **params: Any) -> "GaussianMixture":
+                        floor: object = None, **params: Any) -> "GaussianMixture":
         """A fitted mixture with the given parameters (no data: ``log_likelihood_``,
         ``total_weight_`` and ``n_points_`` are 0, ``n_iter_`` is 0).
 
@@ -89,6 +94,7 @@ class GaussianMixture:
         weights : (K,) positive, summing to 1 (to 1e-8)
         means : (K, d)
         covariances : (K, d, d) symmetric positive definite
+        floor : (d,) the covariance floor they contain (``covariance_floor_``), None if unknown
         **params : hyper-parameters as for ``__init__`` (K is taken from ``weights``)
         """
         weights = validation.float_array(weights, "weights", ndim=1)
@@ -106,6 +112,8 @@ class GaussianMixture:
         model._set_parameters(weights, means, covariances)
         model.converged_, model.n_iter_ = True, 0
         model.log_likelihood_, model.total_weight_, model.n_points_ = 0.0, 0.0, 0
+        model.covariance_floor_ = None if floor is None else validation.float_array(
+            floor, "floor", shape=(d,))
         return model
 
     # -- fitting -----------------------------------------------------------------------------
@@ -141,7 +149,8 @@ class GaussianMixture:
                              f"{needed} free parameters of {k} full-covariance components in "
                              f"{d} dimensions: give more data or fewer components")
         mean, std = weighted_mean_std(X, weights)
-        ridge = self.reg_covar * std ** 2
+        floor = getattr(self.init, "covariance_floor_", None)
+        ridge = self.reg_covar * std ** 2 if floor is None else floor
         starts = self._initial_parameters(X, weights, k, ridge, (X - mean) / std)
         best = None
         for start in starts:
@@ -151,6 +160,7 @@ class GaussianMixture:
         assert best is not None
         (w, mu, cov), self.n_iter_, self.converged_, self.log_likelihood_ = best
         self._set_parameters(w, mu, cov)
+        self.covariance_floor_ = ridge
         self.total_weight_ = float(weights.sum())
         self.n_points_ = n_points
         return self
@@ -221,9 +231,21 @@ class GaussianMixture:
         log_likelihood = float(weights @ _logsumexp(self._log_joint(X)))
         return -2.0 * log_likelihood + self.n_parameters() * float(np.log(weights.sum()))
 
-    def sample(self, n_samples: int = 1,
-               random_state: validation.RandomState = None) -> tuple[np.ndarray, np.ndarray]:
+    def sample(self, n_samples: int = 1, random_state: validation.RandomState = None, *,
+               without_floor: bool = False,
+               matched: bool = False) -> tuple[np.ndarray, np.ndarray]:
         """Draw ``n_samples`` points.
+
+        Parameters
+        ----------
+        without_floor : draw from the covariances less ``covariance_floor_`` (what the data gave
+            EM), so that a refit of the draws that adds the floor again does not add it twice
+        matched : representative draws: each component gets its share of the points by weight
+            (largest remainders) instead of a multinomial count, and the draws of a component
+            with more than d of them are shifted and whitened so that their mean and (maximum
+            likelihood) covariance are exactly the component's. Points that stand for the
+            mixture in a refit then carry no Monte-Carlo error in its weights and first two
+            moments, so repeated refits of such draws do not random-walk away from it
 
         Returns
         -------
@@ -234,10 +256,27 @@ class GaussianMixture:
             raise ValueError("this GaussianMixture is not fitted yet: call fit first")
         n_samples = validation.count(n_samples, "n_samples", minimum=1)
         rng = validation.random_state(random_state)
-        counts = rng.multinomial(n_samples, self.weights_ / self.weights_.sum())
+        d = self.n_features_in_
+        shares = self.weights_ / self.weights_.sum()
+        if matched:
+            counts = np.floor(shares * n_samples).astype(int)
+            counts[np.argsort(counts - shares * n_samples)[:n_samples - counts.sum()]] += 1
+        else:
+            counts = rng.multinomial(n_samples, shares)
         labels = np.repeat(np.arange(self.n_components), counts)
-        chol = np.linalg.cholesky(self.covariances_)
-        noise = rng.standard_normal((n_samples, self.n_features_in_))
+        covariances = self.covariances_
+        if without_floor and self.covariance_floor_ is not None:
+            covariances = covariances - np.diag(self.covariance_floor_)
+            # what EM estimated is positive semi-definite; keep the draws defined at the edge
+            covariances = covariances + 1e-12 * np.eye(d)
+        chol = np.linalg.cholesky(covariances)
+        noise = rng.standard_normal((n_samples, d))
+        if matched:
+            for k in np.flatnonzero(counts > d):
+                rows = labels == k
+                z = noise[rows] - noise[rows].mean(axis=0)
+                spread = np.linalg.cholesky(z.T @ z / counts[k])
+                noise[rows] = linalg.solve_triangular(spread, z.T, lower=True).T
         return self.means_[labels] + np.einsum("nde,ne->nd", chol[labels], noise), labels
 
     def conditioner(self, in_dims: object) -> GaussianConditioner:

@@ -285,6 +285,8 @@ class LearnedModel:
         for i, m in enumerate(self.mixtures):
             arrays.update({f"mixture{i}_weights": m.weights_, f"mixture{i}_means": m.means_,
                            f"mixture{i}_covariances": m.covariances_})
+            if m.covariance_floor_ is not None:
+                arrays[f"mixture{i}_floor"] = m.covariance_floor_
         metadata = {
             "format": FILE_FORMAT, "joints": list(self.joints), "method": self.method,
             "classes": list(self.classes), "options": self.options.to_dict(), "dt": self.dt,
@@ -346,7 +348,8 @@ def _plain(value: Any) -> Any:
 def _mixture(arrays: dict[str, np.ndarray], i: int, entry: dict[str, Any]) -> GaussianMixture:
     mixture = GaussianMixture.from_parameters(
         arrays[f"mixture{i}_weights"], arrays[f"mixture{i}_means"],
-        arrays[f"mixture{i}_covariances"], **{p: entry[p] for p in _MIXTURE_PARAMS})
+        arrays[f"mixture{i}_covariances"], floor=arrays.get(f"mixture{i}_floor"),
+        **{p: entry[p] for p in _MIXTURE_PARAMS})
     for stat in _MIXTURE_STATS:
         setattr(mixture, stat, entry[stat])
     return mixture

@@ -17,9 +17,15 @@ The GMMs live in standardised units (:mod:`lff_learner.scaling`): eps and the DM
 computed there and only the answer is mapped back. A :class:`VelocityField` holds everything that
 does not depend on the state, so a query costs a few small array operations.
 
+First step (``first_step``): ``"random"`` draws the first velocity of a trajectory from the DMM
+itself ([GB12] Algorithm 1, rejection sampling: :meth:`~lff_learner.donut.DonutFamily.sample`)
+and ascends locally from the draw, so the draw chooses the maximum (the basin) the trajectory
+follows and trials on one model differ; ``"mean"`` ([GB11]) starts at E~.
+
 When Multi-way search runs (``multiway``): ``"first"`` (the default) starts the first step of a
-trajectory from the warm start and every component's conditional mean and keeps the best maximum;
-later steps ascend locally from the previous answer. [GB11] warns that jumping between global maxima
+trajectory that starts at the mean from every component's conditional mean as well and keeps the
+best maximum (after a random first step it would only undo the draw); later steps ascend locally
+from the previous answer. [GB11] warns that jumping between global maxima
 from one step to the next makes jerky, unsafe velocities; the local, warm-started ascent keeps the
 trajectory on one smooth branch. ``"always"`` searches globally at every step, ``"never"`` only
 ascends from the first guess.
@@ -69,8 +75,9 @@ class PolicyOptions:
         "trace"
     optimizer : "bfgs" ([MRM13]) or "gradient" (plain gradient ascent, [GB12])
     first_step : first guess of a trajectory: "mean" (E~, [GB11]) or "random" (a draw from the
-        conditional GMM, [GB12])
-    multiway : when Multi-way search runs: "first" | "always" | "never" (see the module notes)
+        DMM itself, [GB12] Algorithm 1: :meth:`~lff_learner.donut.DonutFamily.sample`)
+    multiway : when Multi-way search runs: "first" (the first step, when it starts at the
+        mean) | "always" | "never" (see the module notes)
     start_check : add moved starts next to fresh starts the optimiser would not leave ([MRM13])
     alpha : Balanced Mean mixing ratio in [0, 1] (weight of the first class)
     gamma : donut gamma > 1
@@ -272,7 +279,8 @@ class DonutPolicy:
         fresh = previous is None
         own, warm_metric = None, metric
         if fresh:
-            first = mean if options.first_step == "mean" else self._draw(rho, means)
+            first = mean if options.first_step == "mean" else self.family.sample(
+                rho, means, field.conditioner.cond_cholesky, r_a, r_b, self._rng)
         else:
             memory = self._memory
             if memory is not None and np.array_equal(previous, memory[0]):
@@ -281,7 +289,10 @@ class DonutPolicy:
             else:
                 first = field.to_standardised(_check_vector(previous, "previous", n))
         starts = first[None, :]
-        if options.multiway == "always" or (options.multiway == "first" and fresh):
+        # A random first step picks the basin the trajectory ascends in ([GB12] Algorithm 1);
+        # a Multi-way search from it would only find the best maximum again.
+        if options.multiway == "always" or (options.multiway == "first" and fresh
+                                            and options.first_step == "mean"):
             peaks = dmm.log_weights
             starts = np.concatenate([starts, means[peaks >= peaks.max()
                                                    + np.log(_MULTIWAY_MIN_PEAK)]])
@@ -306,11 +317,6 @@ class DonutPolicy:
         # A copy: the caller may change the returned array before passing it back.
         self._memory = (velocity.copy(), answer, own, found.inverse_hessian[best])
         return velocity, PolicyInfo(field.to_physical(mean), eps, found.iterations)
-
-    def _draw(self, rho: np.ndarray, means: np.ndarray) -> np.ndarray:
-        k = self._rng.choice(len(rho), p=rho)
-        noise = self._rng.standard_normal(self.field.n_dims)
-        return means[k] + self.field.conditioner.cond_cholesky[k] @ noise
 
     def _start_check(self, dmm: DonutMixture, starts: np.ndarray, value: np.ndarray,
                      gradient: np.ndarray, fresh: bool, metric: np.ndarray, spread: np.ndarray,

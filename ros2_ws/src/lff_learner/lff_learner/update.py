@@ -4,9 +4,15 @@ From a mixture theta fitted on data of total weight N (the point count, or with 
 accrued total reward) and a new trial of N' points:
 
 1. draw M = max(N', p) points from theta (p: its free parameters, so EM stays well posed with a
-   short trial) and give each the weight N / M, so together they stand for all the old data;
+   short trial) and give each the weight N / M, so together they stand for all the old data. The
+   draws are representative (``GaussianMixture.sample(matched=True)``): every component gets
+   its share by weight and its draws have exactly its mean and covariance, so the old data's
+   weights and moments pass to the refit without Monte-Carlo error, which would otherwise add
+   up from update to update into a random walk of the model;
 2. add the trial's points, each with weight ``weight`` x reward (reward 1 when not given);
-3. run weighted EM from theta with K held.
+3. run weighted EM from theta with K held, adding theta's covariance floor (fixed by the first
+   fit, in the fit's units) once: the draws come from the covariances without it, so merging the
+   model's own draws does not widen it (the floor does not compound from update to update).
 
 The EM works on M + N' points whatever the number of earlier trials, so the cost of an update does
 not grow with the history. With rewards ([GB12] Sect. 4.3) every point carries its trajectory's reward
@@ -55,7 +61,7 @@ def sample_and_merge(model: GaussianMixture, trajectory_points: object, random_s
         scale *= validation.positive(reward, "reward", allow_zero=True)
     rng = validation.random_state(random_state)
     n_draws = max(len(points), model.n_parameters())
-    drawn, _ = model.sample(n_draws, rng)
+    drawn, _ = model.sample(n_draws, rng, without_floor=True, matched=True)
     merged = np.vstack([drawn, points])
     weights = np.concatenate([np.full(n_draws, model.total_weight_ / n_draws),
                               np.full(len(points), scale)])

@@ -147,3 +147,25 @@ def test_gradient_matches_finite_differences(d, eps):
 def test_bad_input_is_refused(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+@pytest.mark.parametrize("eps", [0.2, 0.9])
+def test_draws_from_a_donut_mixture_follow_its_density(eps):
+    from scipy import stats
+    from lff_learner.donut import DonutFamily
+    family = DonutFamily(1)
+    weights = np.array([0.3, 0.7])
+    means = np.array([[-1.0], [2.0]])
+    covs = np.array([[[0.25]], [[1.0]]])
+    r_a, r_b = family.radii(eps)
+    rng = np.random.default_rng(3)
+    draws = np.array([family.sample(weights, means, np.linalg.cholesky(covs), r_a, r_b, rng)[0]
+                      for _ in range(4000)])
+
+    grid = np.linspace(-12.0, 14.0, 20001)
+    density = sum(w * donut_pdf(grid[:, None], m, c, eps) for w, m, c in
+                  zip(weights, means, covs))
+    table = integrate.cumulative_trapezoid(density, grid, initial=0.0)
+    assert table[-1] == pytest.approx(1.0, abs=1e-6)
+    result = stats.kstest(draws, lambda x: np.interp(x, grid, table))
+    assert result.pvalue > 0.01, result

@@ -135,6 +135,11 @@ def test_saved_and_loaded_model_serves_identical_velocities(dmm, tmp_path):
     assert loaded.joints == model.joints and loaded.n_updates == 1
     assert loaded.bic == pytest.approx(model.bic, rel=1e-12)
     assert loaded.bic_tables == model.bic_tables and loaded.options == model.options
+    # the floor the first fit fixed goes on with the model: the next update must not re-measure it
+    np.testing.assert_array_equal(loaded.mixtures[0].covariance_floor_,
+                                  dmm.mixtures[0].covariance_floor_)
+    np.testing.assert_array_equal(model.mixtures[0].covariance_floor_,
+                                  dmm.mixtures[0].covariance_floor_)
     for options in (model.options, replace(model.options, first_step="random")):
         a = rollout(replace(model, options=options).policy(5), [0.0], model.dt,
                     max_duration=0.5, min_speed=0.0)

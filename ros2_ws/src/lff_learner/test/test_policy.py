@@ -185,6 +185,19 @@ def test_random_first_steps_are_reproducible_and_reach_both_modes():
     assert min(answers) < -1 and max(answers) > 1
 
 
+def test_random_first_steps_differ_between_seeds_with_the_learners_defaults():
+    """first_step random with multiway first (the learner's defaults): the draw picks the
+    basin, so trials on one model differ between seeds; a Multi-way search after the draw used
+    to return the best maximum whatever the seed."""
+    field = two_mode_field((0.5, 0.5))
+    options = PolicyOptions(first_step="random", multiway="first")
+    state = np.array([0.0])
+    answers = [DonutPolicy(field, options, random_state=seed).velocity(state)[0][0]
+               for seed in range(12)]
+    assert len(set(np.round(answers, 9))) >= 6
+    assert min(answers) < -1 and max(answers) > 1
+
+
 def test_warm_start_from_a_foreign_previous_still_ascends_locally():
     field = two_mode_field()
     policy = DonutPolicy(field)

@@ -96,3 +96,30 @@ def test_bad_input_is_refused(base):
         sample_and_merge(base, np.zeros((10, 2)), 0, reward=-1.0)
     with pytest.raises(ValueError, match="weight"):
         sample_and_merge(base, np.zeros((10, 2)), 0, weight=-1.0)
+
+
+def test_merging_the_models_own_draws_keeps_its_spread():
+    """Nothing learnt, nothing changed: 20 merges of trials drawn from the model (what its data
+    gave it, without the floor) keep every dimension's variance within 20 %. Before the floor
+    was fixed, each refit re-added it and 20 merges grew the velocity variance about 37-fold;
+    with plain multinomial draws the model random-walked by a factor 0.3-2."""
+    rng = np.random.default_rng(7)
+    data = np.vstack([curve(rng, 150), curve(rng, 150, offset=0.6)])
+    model = GaussianMixture(4, reg_covar=0.2, random_state=0).fit(data)
+    reference, _ = model.sample(100_000, 0)
+    for i in range(20):
+        trial, _ = model.sample(150, rng, without_floor=True)
+        model = sample_and_merge(model, trial, random_state=rng)
+    merged, _ = model.sample(100_000, 0)
+    np.testing.assert_allclose(merged.var(axis=0) / reference.var(axis=0), 1.0, atol=0.2)
+
+
+def test_representative_draws_carry_the_mixtures_weights_and_moments(base):
+    drawn, labels = base.sample(1001, 3, matched=True)
+    counts = np.bincount(labels, minlength=base.n_components)
+    assert counts.sum() == 1001
+    np.testing.assert_array_less(np.abs(counts - base.weights_ * 1001), 1.0)
+    for k in range(base.n_components):
+        points = drawn[labels == k]
+        np.testing.assert_allclose(points.mean(axis=0), base.means_[k], atol=1e-9)
+        np.testing.assert_allclose(np.cov(points.T, bias=True), base.covariances_[k], atol=1e-9)
