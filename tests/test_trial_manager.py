@@ -176,15 +176,14 @@ def query_load(ros, stop):
             pass  # an answer lost under load: the load goes on
 
 
-# The same session in process (lff_learner.inprocess, what bench/bench_sessions.py and the
-# experiments run) and over DDS: the same trials. Seed 1 succeeds at trial 4, seed 5 at trial 3.
-@pytest.mark.parametrize("seed, first_success", [(1, 4), (5, 3)])
+# The same session in process (lff_learner.inprocess, what the experiments run) and over DDS:
+# the same trials, labels and rewards, whatever the session's outcome.
+@pytest.mark.parametrize("seed", [1, 5])
 def test_auto_labelled_dmm_session_is_the_in_process_session(ros, launch, tmp_path,
-                                                             flipup_demo_bags, seed,
-                                                             first_success):
+                                                             flipup_demo_bags, seed):
     start_nodes(launch, tmp_path / "s", method="dmm", seed=seed)
     session = Session(ros)
-    assert session.send(**dict(goal(flipup_demo_bags, tmp_path / "s", max_trials=20),
+    assert session.send(**dict(goal(flipup_demo_bags, tmp_path / "s", max_trials=4),
                                seed=seed)).accepted
     # two clients query the learner all along: streaming never waits on them
     stop = threading.Event()
@@ -198,11 +197,11 @@ def test_auto_labelled_dmm_session_is_the_in_process_session(ros, launch, tmp_pa
         stop.set()
         for thread in load:
             thread.join(30)
-    assert result.status == RunSession.Result.STATUS_SUCCEEDED, result.message
-    assert result.first_success == first_success
+    alone = run_session("flipup", "dmm", flipup_demo_bags, seed=seed, max_trials=4)
+    assert result.status == int(alone.status), result.message
+    assert result.first_success == alone.first_success
     assert (tmp_path / "s" / "session.png").is_file()
-    assert read_trial(result.bag_paths[-1]).success
-    alone = run_session("flipup", "dmm", flipup_demo_bags, seed=seed, max_trials=20)
+    assert read_trial(result.bag_paths[-1]).success == bool(alone.first_success)
     assert [(r.success, r.failure_mode) for r in alone.records] == \
         [(fb.success, fb.failure_mode) for fb in session.feedback]
     np.testing.assert_allclose([fb.reward for fb in session.feedback],

@@ -9,6 +9,11 @@ Rest segments (math.md §5 pitfall): a velocity field over position has a fixed 
 demonstrations start at rest, so a rollout from the start position would never move. Leading and
 trailing samples slower than ``rest_speed`` are therefore dropped: the model starts at the motion
 onset, where the demonstrated velocity is already non-zero.
+
+Trials are not trimmed at rest (:meth:`~lff_learner.model.LearnedModel.update` uses
+``rest_speed`` :data:`~lff_learner.model.STILL_SPEED`): what the robot did, from its first
+motion to the trial's end, creeping or settling included, is merged; only samples that did not
+move at all are dropped at the ends.
 """
 from __future__ import annotations
 

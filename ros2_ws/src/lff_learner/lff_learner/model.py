@@ -47,6 +47,9 @@ FILE_FORMAT = "lff_learner.model/1"
 MIN_TRIAL_POINTS = 10
 """The fewest moving samples a trial needs to be merged (50 ms at 200 Hz): a shorter one says
 nothing about a motion."""
+STILL_SPEED = 1e-6
+"""[rad/s] a trial is trimmed only where it is slower than this: where it did not move at all
+(what is left is the rounding of the differencing and smoothing)."""
 MAX_TRIAL_WEIGHT = 10.0
 """The largest multiplier of a trial's point weights (the grades use 0.5 to 2): one trial must
 not outweigh everything the model holds."""
@@ -212,6 +215,12 @@ class LearnedModel:
                random_state: validation.RandomState = None, source: str = "") -> "LearnedModel":
         """A new model with one trial merged in (this one is unchanged); ``n_updates`` + 1.
 
+        The trial is merged whole, from its first motion to its end (the verdict or the stream's
+        end rule): it is not trimmed at rest as demonstrations are, so a trial that creeps or
+        never settles is merged like any other. Only a trial that does not move for
+        :data:`MIN_TRIAL_POINTS` samples is refused (ValueError); the next trial still differs,
+        because each trial on a model draws its first step from its own random stream.
+
         Parameters
         ----------
         trajectory_positions : (T, D) the trial's joint positions [rad]
@@ -235,7 +244,7 @@ class LearnedModel:
             Wrong joint count, a trial too short or never moving, bad reward or weight.
         """
         points, _ = trajectory_points(trajectory_positions, dt_or_stamps, smoothing=self.smoothing,
-                                      rest_speed=self.rest_speed, name="trial")
+                                      rest_speed=STILL_SPEED, name="trial")
         if points.shape[1] != 2 * self.n_dims:
             raise ValueError(f"trial positions must have {self.n_dims} columns (joints "
                              f"{', '.join(self.joints)}), got {points.shape[1] // 2}")

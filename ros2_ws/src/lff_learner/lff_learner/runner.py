@@ -12,6 +12,11 @@ decides between refitting and updating the learner. It talks to three small prot
   (the sim bridge node and a recorder over DDS, or a :class:`~lff_sim_bridge.sim.Simulation`);
 - :class:`Labeller`: the trial's label (the sim's verdict, or a person).
 
+A trial that commands exactly what the previous one did (:attr:`StreamSummary.fingerprint`)
+on the same model taught nothing: it is discarded before it is labelled and not counted against
+the budget; :data:`MAX_REPEATS` in a row end the session (only a deterministic policy, the
+``first_step`` mean, repeats itself: a random first step is drawn anew for every trial).
+
 The trial manager node and the in-process sessions (:mod:`lff_learner.inprocess`) are these
 protocols' adapters; the loop below is the only Algorithm 1 in the code base.
 """
@@ -31,6 +36,9 @@ from lff_learner.stream import StreamSummary
 MAX_LOSSES = 10
 """The same trial lost this many times in a row ends the session."""
 
+MAX_REPEATS = 3
+"""This many trials in a row identical to the one before, on the same model, end the session."""
+
 
 class TrialLost(Exception):
     """A trial could not finish (a node went away, a call went unanswered); it runs again."""
@@ -42,6 +50,10 @@ class SessionError(Exception):
 
 class Unmergeable(Exception):
     """The learner refused to merge a trial; the trial stays recorded and is skipped."""
+
+
+class RepeatedTrial(Exception):
+    """A trial commanded what the previous one did on the same model; it was discarded."""
 
 
 @dataclass(frozen=True)
@@ -202,6 +214,7 @@ class SessionRunner:
         self.learner, self.world, self.labeller, self.log = learner, world, labeller, log
         self.cancelled, self.on_trial, self.plot = cancelled, on_trial, plot
         self._unmergeable: set[str] = set()
+        self._last_trial: tuple[tuple[str, ...], str] | None = None
 
     def run(self, settings: SessionSettings, store: TrialStore, max_trials: int
             ) -> SessionResult:
@@ -249,7 +262,7 @@ class SessionRunner:
     def _loop(self, settings: SessionSettings, store: TrialStore, max_trials: int,
               records: list[TrialRecord], exploration: list[float]) -> None:
         trial_id = len(records) + 1
-        losses = 0
+        losses = repeats = 0
         while not any(r.success for r in records) and trial_id <= max_trials:
             if self.cancelled():
                 return
@@ -267,7 +280,16 @@ class SessionRunner:
                                  "runs (again) once the nodes are back")
                 self.world.recover()
                 continue
-            losses = 0
+            except RepeatedTrial as exc:
+                repeats += 1
+                self.log.warning(f"{exc} ({repeats} in a row)")
+                if repeats >= MAX_REPEATS:
+                    raise SessionError(f"{repeats} trials in a row repeated the one before on "
+                                       "an unchanged model: nothing changes the next trial "
+                                       "(a first_step of mean with trials the learner cannot "
+                                       "merge); use first_step random") from exc
+                continue
+            losses = repeats = 0
             records.append(record)
             exploration.append(summary.mean_exploration)
             self.on_trial(record, summary)
@@ -285,6 +307,12 @@ class SessionRunner:
         if model is None or not model.fitted:
             raise TrialLost("the learner has no model")
         run = self.world.run_trial(trial_id, settings, model, store.trial_bag(trial_id))
+        seen = (tuple(model.sources), run.summary.fingerprint)
+        if seen[1] and seen == self._last_trial:
+            run.discard()
+            raise RepeatedTrial(f"trial {trial_id} commanded exactly what the trial before did "
+                                "on the same model: discarded, not counted against the budget")
+        self._last_trial = seen
         try:
             label = self.labeller.label(trial_id, run.verdict, settings)
         except BaseException:

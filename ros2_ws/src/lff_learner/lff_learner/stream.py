@@ -8,6 +8,7 @@ lockstep trial is deterministic.
 """
 from __future__ import annotations
 
+import hashlib
 import math
 from dataclasses import dataclass
 from typing import Any, Callable, Sequence
@@ -100,6 +101,8 @@ class StreamSummary:
     max_excursion : farthest a state answered was outside the demonstrated region [rad]
     resent_commands : commands sent again for a state published again (a lockstep sim that
         had not heard the first)
+    fingerprint : digest of every command computed, in order (16 hex digits): two trials with
+        the same fingerprint commanded the same velocities
     """
 
     commands: int
@@ -114,6 +117,7 @@ class StreamSummary:
     bounded_commands: int = 0
     max_excursion: float = 0.0
     resent_commands: int = 0
+    fingerprint: str = ""
 
 
 LEFT_REGION = "left_region"
@@ -160,6 +164,7 @@ class TrialStream:
         self._first = self._last = None
         self._eps_sum = self._eps_max = self._iter_sum = self._peak = 0.0
         self._fraction = self._excursion = 0.0
+        self._digest = hashlib.blake2b(digest_size=8)
 
     def command(self, names: Sequence[str], positions: Any, stamp_ns: int) -> np.ndarray | None:
         """The velocity command [rad/s] (D,) for one joint state, or None when it gets none.
@@ -213,6 +218,7 @@ class TrialStream:
             self._fraction = max(self._fraction, fraction)
             self._bounded += command is not velocity
         self._command = command
+        self._digest.update(command.tobytes())
         speed = math.sqrt(float(command @ command))
         self._add(stamp_ns, speed, info)
         if self._detector is not None:
@@ -232,7 +238,8 @@ class TrialStream:
                 mean_exploration=self._eps_sum / n, max_exploration=self._eps_max,
                 mean_iterations=self._iter_sum / n, peak_speed=self._peak, stop_reason=reason,
                 peak_limit_fraction=self._fraction, bounded_commands=self._bounded,
-                max_excursion=self._excursion, resent_commands=self._resent)
+                max_excursion=self._excursion, resent_commands=self._resent,
+                fingerprint=self._digest.hexdigest())
         return self.summary
 
     @property

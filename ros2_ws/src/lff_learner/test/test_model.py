@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from lff_learner.dataset import Trajectory, build_dataset, trajectory_points
-from lff_learner.model import LearnedModel, fit_model
+from lff_learner.model import STILL_SPEED, LearnedModel, fit_model
 from lff_learner.policy import BalancedMeanPolicy, DonutPolicy, MeanPolicy
 from lff_learner.rollout import rollout
 
@@ -80,7 +80,7 @@ def test_reward_weighting_ignores_a_zero_reward_demonstration():
 def test_update_returns_a_new_model_with_the_trial_merged(dmm):
     t, x = motion(1.7, 7)                      # faster than every demonstration
     points, _ = trajectory_points(x[:, None], t, smoothing=dmm.smoothing,
-                                  rest_speed=dmm.rest_speed)
+                                  rest_speed=STILL_SPEED)
     trial = dmm.scaler.transform(points)
     updated = dmm.update(x[:, None], 0.002, success=False, failure_mode="too_much", reward=0.7,
                          random_state=0)
@@ -124,6 +124,20 @@ def test_bad_updates_are_refused(dmm):
         dmm.update(np.ones((50, 1)), 0.002)
     with pytest.raises(ValueError, match="weight"):
         dmm.update(x[:, None], t, weight=-1.0)
+
+
+def test_a_trial_is_merged_whole_creeping_and_settling_included(dmm):
+    """Trials are not trimmed at rest: a trial slower than rest_speed all along is merged, and
+    one that settles keeps its slow end; only samples that did not move are dropped."""
+    t = np.arange(0.0, 1.0, 0.002)
+    creeping = 1.2 + 0.02 * t                       # 0.02 rad/s, below rest_speed 0.05
+    model = dmm.update(creeping[:, None], 0.002, random_state=0)
+    assert model.last_update["n_points"] == len(t) - 1
+    settling = 1.2 + 0.3 * (1.0 - np.exp(-t / 0.1))    # below rest_speed after 0.41 s
+    model = dmm.update(settling[:, None], 0.002, random_state=0)
+    assert model.last_update["n_points"] >= len(t) - 10
+    with pytest.raises(ValueError, match="never moves"):
+        dmm.update(np.full((100, 1), 1.2), 0.002)
 
 
 def test_saved_and_loaded_model_serves_identical_velocities(dmm, tmp_path):

@@ -14,4 +14,5 @@ float64 peak_limit_fraction # largest |velocity_i| / velocity limit_i the policy
 uint32 bounded_commands    # commands scaled down to the velocity limits
 float64 max_excursion      # farthest a state answered was outside the demonstrated region (rad)
 uint32 resent_commands     # commands sent again for a state published again (a lockstep sim that did not hear the first)
+string fingerprint         # digest of every command computed, in order: two trials with the same one commanded the same velocities
 uint32 dropped_states      # joint states of the trial's publisher that never reached the learner (gaps in its sequence numbers)

@@ -228,7 +228,8 @@ class LearnerNode(Node):
                            peak_limit_fraction=summary.peak_limit_fraction,
                            bounded_commands=summary.bounded_commands,
                            max_excursion=summary.max_excursion,
-                           resent_commands=summary.resent_commands)
+                           resent_commands=summary.resent_commands,
+                           fingerprint=summary.fingerprint)
         msg.header.stamp = self.get_clock().now().to_msg()
         self._summary_pub.publish(msg)
         self._publish_status(f"trial ended: {summary.stop_reason}")

@@ -405,7 +405,7 @@ def stream_summary(msg: TrialSummary) -> StreamSummary:
     return StreamSummary(msg.commands, msg.skipped_states, msg.duration, msg.mean_exploration,
                          msg.max_exploration, msg.mean_iterations, msg.peak_speed,
                          msg.stop_reason, msg.peak_limit_fraction, msg.bounded_commands,
-                         msg.max_excursion, msg.resent_commands)
+                         msg.max_excursion, msg.resent_commands, msg.fingerprint)
 
 
 def outcome_message(data: TrialOutcomeData) -> TrialOutcome:
