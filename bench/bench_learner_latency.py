@@ -39,6 +39,8 @@ from pathlib import Path
 
 import numpy as np
 
+from lff_common.bags.sets import training_set
+
 ROOT = Path(__file__).resolve().parent.parent
 WAM_JOINTS = ["wam/base_yaw_joint", "wam/shoulder_pitch_joint", "wam/shoulder_yaw_joint",
               "wam/elbow_pitch_joint", "wam/wrist_yaw_joint", "wam/wrist_pitch_joint",
@@ -288,8 +290,8 @@ def main() -> None:
     ap.add_argument("--states")
     ap.add_argument("--result")
     ap.add_argument("--start-trial", action="store_true")
-    ap.add_argument("--flipup-bags", nargs="*", default=sorted(
-        str(p.parent) for p in (ROOT / "bags" / "flipup").glob("*/metadata.yaml")))
+    ap.add_argument("--flipup-bags", nargs="*", default=[
+        str(b) for b in training_set(ROOT / "bags", "flipup")])
     args = ap.parse_args()
     if args.role == "echo":
         return run_echo()

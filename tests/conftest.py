@@ -217,6 +217,7 @@ def pytest_runtest_makereport(item, call):
 
 @pytest.fixture(scope="session")
 def flipup_demo_bags():
-    """The two shipped failed FlipUp demonstrations (too little, too much momentum)."""
-    root = Path(__file__).resolve().parent.parent / "bags" / "flipup"
+    """The first shipped FlipUp training set: two failed demonstrations (too little, too much
+    momentum) by one scripted person."""
+    root = Path(__file__).resolve().parent.parent / "bags" / "flipup" / "person01"
     return [str(root / kind) for kind in ("too_little", "too_much")]

@@ -1,7 +1,8 @@
 """The shipped demonstration bags (bags/, written by tools/make_bags.py): they read with both
-bag readers, carry their labels, hold what the README promises (one WAM failure of each kind,
-the refined NAO throws labelled by the robot's execution), and the learner fits from them, in
-the library and through the learner node's ~/fit.
+bag readers, carry their labels, hold what the README promises (the WAM training sets: per
+scripted person one failure of each kind; the refined NAO throws labelled by the robot's
+execution), and the learner fits from them, in the library and through the learner node's
+~/fit.
 """
 from __future__ import annotations
 
@@ -20,17 +21,19 @@ from lff_msgs.srv import FitModel
 from lff_sim_bridge.sim import Simulation
 from lff_sim_bridge.task import get_task
 from lff_common.bags import read_bag, read_demo_bag
+from lff_common.bags.sets import training_set, training_sets
+from lff_teach.people import people
 from lff_teach.synthetic_skeleton import N_ACTORS, N_REPETITIONS, sparse_throws
 
 BAGS = Path(__file__).resolve().parents[1] / "bags"
 WAM_TASKS = ("flipup", "basket")
 SKELETON_SEED = 0  # tools/make_bags.py
-MAX_SIZE = 8e6     # [bytes] "a few MB"
+MAX_SIZE = 20e6    # [bytes] 13 people's 26 WAM takes (every joint at 500 Hz) and 34 throws
 FIT = dict(k_range=range(1, 5), n_init=2, random_state=3)
 
 
 def bags_of(task: str) -> list[Path]:
-    return sorted(p.parent for p in (BAGS / task).glob("*/metadata.yaml"))
+    return sorted(p.parent for p in (BAGS / task).rglob("metadata.yaml"))
 
 
 ALL_BAGS = [bag for task in (*WAM_TASKS, "nao_basket") for bag in bags_of(task)]
@@ -53,9 +56,9 @@ def test_bags_are_shipped_and_stay_small():
     assert total < MAX_SIZE, f"bags/ holds {total / 1e6:.1f} MB"
 
 
-@pytest.mark.parametrize("bag", ALL_BAGS, ids=lambda p: f"{p.parent.name}/{p.name}")
+@pytest.mark.parametrize("bag", ALL_BAGS, ids=lambda p: str(p.relative_to(BAGS)))
 def test_every_bag_reads_with_both_readers_and_carries_its_label(bag):
-    task = get_task(bag.parent.name)
+    task = get_task(bag.relative_to(BAGS).parts[0])
     demo = read_demo_bag(bag)
     ours = read_bag(bag).messages
     theirs = mcap_messages(bag)
@@ -74,22 +77,36 @@ def test_every_bag_reads_with_both_readers_and_carries_its_label(bag):
 
 
 @pytest.mark.parametrize("task_name", WAM_TASKS)
-def test_each_wam_task_has_one_kinesthetic_failure_of_each_kind(task_name):
+def test_each_person_of_a_wam_task_failed_once_of_each_kind(task_name):
     task = get_task(task_name)
-    bags = bags_of(task_name)
-    assert sorted(b.name for b in bags) == sorted(task.failure_modes)
-    for bag in bags:
-        demo = read_demo_bag(bag)
-        assert (demo.info.success, demo.info.failure_mode) == (False, bag.name)
-        assert demo.info.kind == "kinesthetic" and demo.info.demonstrator.startswith("scripted")
-        # the arm as the sim reports it: every joint, every control period, from the start
-        assert tuple(demo.joint_states.names) == Simulation(task.robot, task).joint_names
-        np.testing.assert_allclose(np.diff(demo.joint_states.stamps), 0.002, atol=1e-9)
-        stamps, positions = demo.select([task.joint])
-        assert positions[0, 0] == pytest.approx(task.start_position, abs=1e-9)
-        moved = positions[-1, 0] - positions[0, 0]
-        assert np.sign(moved) == np.sign(task.end_position - task.start_position)
-        assert abs(moved) > 0.8 * abs(task.end_position - task.start_position)
+    sets = training_sets(BAGS, task_name)
+    assert list(sets) == [p.name for p in people(task_name)]      # 10 FlipUp, 3 Basket people
+    for name, bags in sets.items():
+        assert sorted(b.name for b in bags) == sorted(task.failure_modes)
+        for bag in bags:
+            demo = read_demo_bag(bag)
+            assert (demo.info.success, demo.info.failure_mode) == (False, bag.name)
+            assert demo.info.kind == "kinesthetic"
+            assert demo.info.demonstrator == f"{name} (scripted hand)"
+            # the arm as the sim reports it: every joint, every control period, from the start
+            assert tuple(demo.joint_states.names) == Simulation(task.robot, task).joint_names
+            np.testing.assert_allclose(np.diff(demo.joint_states.stamps), 0.002, atol=1e-9)
+            stamps, positions = demo.select([task.joint])
+            assert positions[0, 0] == pytest.approx(task.start_position, abs=1e-9)
+            moved = positions[-1, 0] - positions[0, 0]
+            assert np.sign(moved) == np.sign(task.end_position - task.start_position)
+            assert abs(moved) > 0.8 * abs(task.end_position - task.start_position)
+
+
+def test_the_people_differ():
+    """Distinct profiles: the sets are not one person's takes again (peak speeds of the
+    too-fast failures spread over more than 10 %)."""
+    task = get_task("flipup")
+    peaks = []
+    for bags in training_sets(BAGS, "flipup").values():
+        _, positions = read_demo_bag(bags[-1]).select([task.joint])
+        peaks.append(np.abs(np.diff(positions[:, 0])).max() / 0.002)
+    assert max(peaks) / min(peaks) > 1.1
 
 
 def test_the_nao_throws_are_the_usable_ones_labelled_by_their_execution():
@@ -130,7 +147,7 @@ def test_the_nao_throws_are_the_usable_ones_labelled_by_their_execution():
                                                 ("nao_basket", ("dmm", "mean"))])
 def test_the_learner_library_fits_each_tasks_bags(task_name, methods):
     task = get_task(task_name)
-    demos, joints = load_trajectories(bags_of(task_name))
+    demos, joints = load_trajectories(training_set(BAGS, task_name))   # one set
     assert joints == (task.joint,)
     dataset = build_dataset(demos)
     towards_the_end = np.sign(task.end_position - task.start_position)
@@ -151,7 +168,7 @@ def test_the_learner_node_fits_from_the_shipped_bags(ros, launch, tmp_path):
                        "model_dir": str(tmp_path / "models")})
     fit = ros.client(FitModel, "/learner_shipped/fit")
     for task_name, method in (("flipup", "balanced"), ("basket", "dmm")):
-        bags = [str(b) for b in bags_of(task_name)]
+        bags = [str(b) for b in training_set(BAGS, task_name)]
         reply = ros.call(fit, FitModel.Request(bag_paths=bags, method=method, seed=3))
         assert reply.ok, reply.message
         status = reply.status

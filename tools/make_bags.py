@@ -10,13 +10,16 @@ Usage (after ``source env.sh``)::
 What it does, every node a process of its own (``ros2 run``, lff_common.processes) in a DDS
 domain of its own (``--domain``; the loopback settings of env.sh):
 
-1. WAM kinesthetic demonstrations, for ``flipup`` and ``basket``, one per failure mode: a fresh
-   sim bridge in teach mode (lockstep, the task's joint passive) and a teach node on its clock
-   (recording /joint_states, every joint at 500 Hz; DemoInfo.joints the task's joint); the
-   demonstrator pushes the arm aiming at that failure and labels the bag with the sim's verdict.
-   Seeds start at :data:`FIRST_SEED`; a demonstration the sim judges otherwise is deleted and
-   the next seed tried (printed); a run that could not be made (exit 2: a peer or the take
-   incomplete) is retried with the same seed. The bag goes to ``<out>/<task>/<failure mode>/``.
+1. WAM kinesthetic demonstrations, for ``flipup`` (10 people) and ``basket`` (3 people), each
+   person (:mod:`lff_teach.people`: a profile of the scripted hand drawn from a fixed seed) one
+   per failure mode: a fresh sim bridge in teach mode (lockstep, the task's joint passive) and
+   a teach node on its clock (recording /joint_states, every joint at 500 Hz; DemoInfo.joints
+   the task's joint); the demonstrator pushes the arm as that person aiming at that failure and
+   labels the bag with the sim's verdict. A person's seeds start at ``Person.seeds``; a
+   demonstration the sim judges otherwise is deleted and the person's next seed tried
+   (printed); a run that could not be made (exit 2: a peer or the take incomplete) is retried
+   with the same seed. The bag goes to ``<out>/<task>/<person>/<failure mode>/``: one training
+   set per person.
 2. The 36 synthetic throws (seed :data:`SKELETON_SEED`): a teach node in skeleton mode with
    the NAO basket's refinement target (the task's start and end positions) and the skeleton
    demonstrator, stamps from a fixed origin. A throw whose bag lacks some of the frames sent is
@@ -38,12 +41,14 @@ import subprocess
 import sys
 import tempfile
 from dataclasses import replace
+from typing import TYPE_CHECKING
 from pathlib import Path
+
+if TYPE_CHECKING:
+    from lff_teach.people import Person
 
 ROOT = Path(__file__).resolve().parent.parent
 WAM_TASKS = ("flipup", "basket")
-FIRST_SEED = 1
-"""Seed of the first try of every WAM demonstration."""
 SEED_TRIES = 10
 """Seeds tried per WAM demonstration before giving up."""
 RUN_TRIES = 3
@@ -86,16 +91,18 @@ class Runner:
         return ProcessGroup(log_dir=self.work / "logs" / f"{self.runs:03d}", env=self.env)
 
 
-def wam_demonstration(runner: Runner, task_name: str, kind: str, destination: Path) -> str:
-    """One kinesthetic demonstration aiming at ``kind`` into ``destination``; what happened."""
+def wam_demonstration(runner: Runner, task_name: str, person: "Person", kind: str,
+                      destination: Path) -> str:
+    """One kinesthetic demonstration of ``person`` aiming at ``kind`` into ``destination``;
+    what happened."""
     from lff_common.processes import ros2_run
     from lff_sim_bridge.task import get_task
 
     task = get_task(task_name)
     notes = []
-    for seed in range(FIRST_SEED, FIRST_SEED + SEED_TRIES):
+    for seed in person.seeds(SEED_TRIES):
         for attempt in range(1, RUN_TRIES + 1):
-            output = runner.work / "wam" / f"{task_name}_{kind}_{seed}_{attempt}"
+            output = runner.work / "wam" / f"{task_name}_{person.name}_{kind}_{seed}_{attempt}"
             with runner.group() as group:
                 group.start("sim", ros2_run("lff_sim_bridge", "sim", {
                     "task": task_name, "teach_joints": [task.joint],
@@ -104,7 +111,7 @@ def wam_demonstration(runner: Runner, task_name: str, kind: str, destination: Pa
                     "task": task_name, "use_sim_time": True, "joints": [task.joint],
                     "output_dir": str(output)}))
                 proc = group.start("demonstrator", ros2_run("lff_teach", "demonstrator", {
-                    "task": task_name, "kind": kind, "seed": seed}))
+                    **person.demonstrator_parameters(task, kind), "seed": seed}))
                 try:
                     status = proc.popen.wait(DEMONSTRATION_TIMEOUT)
                 except subprocess.TimeoutExpired:
@@ -112,6 +119,7 @@ def wam_demonstration(runner: Runner, task_name: str, kind: str, destination: Pa
                 log = proc.log_text()
             bags = sorted(p.parent for p in output.glob("*/metadata.yaml"))
             if status == 0 and len(bags) == 1:
+                destination.parent.mkdir(parents=True, exist_ok=True)
                 shutil.move(str(bags[0]), destination)
                 return "; ".join([*notes, f"seed {seed}: {last_line(log)}"])
             if status == 1:
@@ -119,7 +127,7 @@ def wam_demonstration(runner: Runner, task_name: str, kind: str, destination: Pa
                              f"({last_line(log)})")
                 break
             notes.append(f"seed {seed} run {attempt} not made ({last_line(log)})")
-    raise SystemExit(f"{task_name} {kind}: no demonstration in {SEED_TRIES} seeds: "
+    raise SystemExit(f"{task_name} {person.name} {kind}: no demonstration in {SEED_TRIES} seeds: "
                      + "; ".join(notes))
 
 
@@ -238,17 +246,20 @@ def main(argv: list[str]) -> int:
                 print(f"  {line}")
             continue
         from lff_sim_bridge.task import get_task
+        from lff_teach.people import people
 
-        for kind in get_task(task).failure_modes:
-            what = wam_demonstration(runner, task, kind, staged / task / kind)
-            print(f"{task}/{kind}: {what}", flush=True)
+        for person in people(task):
+            for kind in get_task(task).failure_modes:
+                what = wam_demonstration(runner, task, person, kind,
+                                         staged / task / person.name / kind)
+                print(f"{task}/{person.name}/{kind}: {what}", flush=True)
     for task in args.tasks:
         target = args.out / task
         if target.exists():
             shutil.rmtree(target)
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.move(str(staged / task), target)
-        bags = sorted(p.parent for p in target.glob("*/metadata.yaml"))
+        bags = sorted(p.parent for p in target.rglob("metadata.yaml"))
         print(f"wrote {target}: {len(bags)} bags, {size(target) / 1e6:.2f} MB")
     shutil.rmtree(work)
     return 0

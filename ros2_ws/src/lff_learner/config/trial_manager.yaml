@@ -8,10 +8,13 @@
     task: flipup
     # robot of the task, stored in trial bags; empty: the sim's report
     robot: ""
-    # demonstration bags; empty: every bag under <bags_dir>/<task>/
+    # demonstration bags; empty: the training set demo_set under <bags_dir>/<task>/
     demo_bags: []
     # where the shipped demonstrations are; empty: $LFF_ROOT/bags
     bags_dir: ""
+    # training set of <bags_dir>/<task>/ used when demo_bags is empty (a demonstrator's directory);
+    # empty: person01, or the task's only set
+    demo_set: ""
     # learner method (one of: dmm, mean, balanced)
     method: dmm
     # trial budget of a session

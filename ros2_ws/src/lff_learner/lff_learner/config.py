@@ -9,6 +9,7 @@ from __future__ import annotations
 from typing import Any
 
 from lff_common import interfaces, params
+from lff_common.bags.sets import DEFAULT_SET
 from lff_learner.dmm import EXPLORATION_NORMS
 from lff_learner.envelope import MARGIN_FRACTION
 from lff_learner.model import METHODS
@@ -98,9 +99,12 @@ TRIAL_MANAGER = params.ParameterTable(interfaces.TRIAL_MANAGER_NODE, [
                   "task name)", allow_empty=False),
     params.string("robot", "", "robot of the task, stored in trial bags; empty: the sim's "
                   "report"),
-    params.strings("demo_bags", "demonstration bags; empty: every bag under "
+    params.strings("demo_bags", "demonstration bags; empty: the training set demo_set under "
                    "<bags_dir>/<task>/"),
     params.string("bags_dir", "", "where the shipped demonstrations are; empty: $LFF_ROOT/bags"),
+    params.string("demo_set", "", "training set of <bags_dir>/<task>/ used when demo_bags is "
+                  f"empty (a demonstrator's directory); empty: {DEFAULT_SET}, or the task's "
+                  "only set"),
     params.string("method", "dmm", "learner method", choices=METHODS),
     params.integer("max_trials", 20, "trial budget of a session", minimum=1),
     params.string("label_mode", "auto", "auto (the sim's task monitor) or human "

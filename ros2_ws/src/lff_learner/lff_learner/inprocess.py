@@ -17,7 +17,7 @@ from __future__ import annotations
 import logging
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -167,7 +167,9 @@ def learner_config(**overrides: Any) -> Any:
 def run_session(task: str, method: str, demo_bags: Sequence[str], *, seed: int,
                 max_trials: int, reward_mode: bool = False, labeller: Labeller | None = None,
                 session_dir: str | Path | None = None, learner: dict | None = None,
-                log: Any = None) -> SessionResult:
+                log: Any = None,
+                on_trial: Callable[[TrialRecord, StreamSummary], None] | None = None
+                ) -> SessionResult:
     """One learning session in process.
 
     Parameters
@@ -177,6 +179,8 @@ def run_session(task: str, method: str, demo_bags: Sequence[str], *, seed: int,
     session_dir : keep trial bags there (and resume a session found there); None: in memory
     learner : overrides of the learner node's parameters (e.g. ``{"reg_covar": 0.1}``)
     log : a logger (default: this module's :mod:`logging` logger)
+    on_trial : called with each trial's record and its stream's summary (commands against the
+        limits, excursion outside the demonstrated region)
     """
     log = log or _LOG
     settings = SessionSettings(task=task, method=method, demo_bags=tuple(demo_bags),
@@ -191,5 +195,6 @@ def run_session(task: str, method: str, demo_bags: Sequence[str], *, seed: int,
     task_def = get_task(task)
     sim = Simulation(task_def.robot, task_def, seed=seed)
     runner = SessionRunner(InProcessLearner(server), InProcessWorld(sim, server),
-                           labeller or AutoLabeller(), log)
+                           labeller or AutoLabeller(), log,
+                           on_trial=on_trial or (lambda record, summary: None))
     return runner.run(settings, store, max_trials)

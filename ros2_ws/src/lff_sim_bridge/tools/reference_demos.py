@@ -4,7 +4,7 @@
 Usage (from the repository root, after ``source env.sh``)::
 
     python ros2_ws/src/lff_sim_bridge/tools/reference_demos.py --out /tmp/demos
-    python bench/bench_sessions.py --bags-dir /tmp/demos --seeds 5 --max-trials 20
+    experiments run dmm_sessions --option bags_dir=/tmp/demos --seeds 5 --option budget=20
 
 For every task named and each of its two failure modes, the reference failure
 (:meth:`~lff_sim_bridge.tasks.scripted.ScriptedTask.reference_attempt`) is played in the
@@ -12,7 +12,7 @@ in-process Simulation with its peak velocity scaled by a factor drawn uniformly 
 ``1 +- variation`` (a person does not repeat a speed exactly), from :data:`LEAD` s of rest
 before the motion to :data:`TAIL` s of rest after it (a complete demonstration: the recording
 does not stop at the failure), and at least until the task's verdict. Every control period's
-JointState is recorded into ``OUT/<task>/<failure mode>/`` with
+JointState is recorded into ``OUT/<task>/<failure mode>/`` (one training set) with
 ``lff_common.bags.write_demo_bag`` and a DemoInfo labelled with the failure mode and the
 sim's reward. The draws come from ``numpy.random.default_rng(seed)``, one per bag in task and
 failure-mode order, so the bags are reproducible from ``--seed``.

@@ -24,6 +24,12 @@
     tremor_low: 8.0
     # highest tremor frequency [Hz]
     tremor_high: 12.0
+    # peak velocity aimed at, as a multiple of the task's reference attempt of kind
+    aim_scale: 1.0
+    # depth of a slowdown on the way (0: none)
+    hesitation: 0.0
+    # length of the slowdown [s]
+    hesitation_time: 0.2
     # natural frequency of the hand's position loop [Hz]
     hand_frequency: 4.0
     # damping ratio of the hand's position loop

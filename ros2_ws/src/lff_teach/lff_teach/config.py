@@ -74,6 +74,12 @@ DEMONSTRATOR = params.ParameterTable("demonstrator", [
                   unit="Hz", above=0.0),
     params.double("tremor_high", _VARIABILITY.tremor_band[1], "highest tremor frequency",
                   unit="Hz", above=0.0),
+    params.double("aim_scale", _VARIABILITY.aim_scale, "peak velocity aimed at, as a multiple "
+                  "of the task's reference attempt of kind", above=0.0),
+    params.double("hesitation", _VARIABILITY.hesitation, "depth of a slowdown on the way (0: "
+                  "none)", minimum=0.0, maximum=0.9),
+    params.double("hesitation_time", _VARIABILITY.hesitation_time, "length of the slowdown",
+                  unit="s", above=0.0),
     params.double("hand_frequency", 4.0, "natural frequency of the hand's position loop",
                   unit="Hz", above=0.0),
     params.double("hand_damping_ratio", 0.9, "damping ratio of the hand's position loop",

@@ -15,9 +15,10 @@ band (8-12 Hz).
 
 What the person aims for is one of the task's scripted reference attempts
 (:meth:`lff_sim_bridge.tasks.scripted.ScriptedTask.reference_attempt`: a failure mode or
-``"success"``), varied as a person varies it (:class:`Variability`): the peak velocity and the
-extent of the motion scaled by a few percent, the onset after a reaction time, the tremor drawn
-anew. :func:`plan_motion` draws those from a seed and :class:`GuidingHand` turns them into
+``"success"``), varied as a person varies it (:class:`Variability`): aimed a little higher or
+lower than the reference (the person's own ``aim_scale``), the peak velocity and the extent of
+the motion scaled by a few percent, the onset after a reaction time, a hesitation (the motion
+slowing for a moment on the way), the tremor drawn anew. :func:`plan_motion` draws those from a seed and :class:`GuidingHand` turns them into
 torques, so a demonstration is reproducible from its seed; the hand is ROS-free and runs against
 an in-process Simulation as well as behind the demonstrator node.
 """
@@ -32,7 +33,7 @@ from scipy import signal
 from lff_common import validation
 
 from lff_sim_bridge.sim import Simulation
-from lff_sim_bridge.tasks.scripted import Attempt, ScriptedTask, minimum_jerk
+from lff_sim_bridge.tasks.scripted import Attempt, ScriptedTask, minimum_jerk_position
 
 RandomState = int | np.random.Generator | None
 
@@ -57,6 +58,13 @@ class Variability:
         for the default; physiological tremor is 0.1-1 mm)
     tremor_band : (lowest, highest) tremor frequency [Hz], 0 < low < high (physiological
         tremor: 8-12 Hz)
+    aim_scale : the peak velocity aimed at, as a multiple of the reference attempt's, > 0 (a
+        person's own idea of "too gentle" or "too hard")
+    hesitation : depth of a slowdown on the way, in [0, 0.9]: the motion's progress slows to
+        ``1 - hesitation`` of its pace at the slowdown's middle (0: none). Where it falls is
+        drawn per demonstration, between 20 % and 60 % of the motion time
+    hesitation_time : how long the slowdown lasts [s], > 0 (the motion takes
+        ``hesitation * hesitation_time / 2`` longer)
     """
 
     peak_spread: float = 0.03
@@ -65,6 +73,9 @@ class Variability:
     timing_jitter: float = 0.1
     tremor_amplitude: float = 5e-4
     tremor_band: tuple[float, float] = (8.0, 12.0)
+    aim_scale: float = 1.0
+    hesitation: float = 0.0
+    hesitation_time: float = 0.2
 
     def __post_init__(self) -> None:
         for name in ("peak_spread", "amplitude_spread"):
@@ -82,6 +93,13 @@ class Variability:
             raise ValueError(f"tremor_band must be two frequencies 0 < low < high [Hz], got "
                              f"{self.tremor_band}")
         object.__setattr__(self, "tremor_band", (float(band[0]), float(band[1])))
+        object.__setattr__(self, "aim_scale", validation.positive(self.aim_scale, "aim_scale"))
+        hesitation = validation.real(self.hesitation, "hesitation")
+        if not 0.0 <= hesitation <= 0.9:
+            raise ValueError(f"hesitation must be in [0, 0.9], got {hesitation}")
+        object.__setattr__(self, "hesitation", hesitation)
+        object.__setattr__(self, "hesitation_time",
+                           validation.positive(self.hesitation_time, "hesitation_time"))
 
     def tremor_torque(self, inertia: float) -> float:
         """RMS tremor torque [N m] on a joint of ``inertia`` [kg m^2]: ``I (2 pi f)^2 A``, f the
@@ -129,10 +147,12 @@ class HandMotion:
     kind : the reference attempt aimed at (a failure mode or ``"success"``)
     start, end : positions of the joint [rad] at rest before and after the motion
     onset : when the motion starts [s after the first state]
-    duration : motion time [s]
-    peak_velocity : the reference's peak speed [rad/s]
+    duration : motion time without the hesitation [s]
+    peak_velocity : the aimed peak speed [rad/s]
     peak_scale, amplitude_scale : the drawn factors (:class:`Variability`)
     tremor_seed : seed of this demonstration's tremor
+    hesitation, hesitation_time : the slowdown's depth and length [s] (:class:`Variability`)
+    hesitation_start : when it starts [s after the onset, in motion time]
     """
 
     kind: str
@@ -144,6 +164,28 @@ class HandMotion:
     peak_scale: float
     amplitude_scale: float
     tremor_seed: int
+    hesitation: float = 0.0
+    hesitation_time: float = 0.2
+    hesitation_start: float = 0.0
+
+    def velocities(self, dt: float) -> np.ndarray:
+        """The motion's velocity [rad/s] over each control period of ``dt`` [s] from the onset
+        to the end: the mean over the period, so their running sum lands on the profile.
+
+        The hesitation warps time: the motion's own clock runs at ``1 - hesitation b(t)``, b a
+        raised cosine over ``[hesitation_start, hesitation_start + hesitation_time]``, so the
+        path is the minimum-jerk path, its pace slowed for a moment.
+        """
+        period = validation.positive(dt, "dt")
+        extra = 0.5 * self.hesitation * self.hesitation_time
+        steps = max(1, math.ceil((self.duration + extra) / period - 1e-9))
+        t = np.arange(steps + 1) * period
+        width = self.hesitation_time
+        into = np.clip(t - self.hesitation_start, 0.0, width)
+        clock = t - 0.5 * self.hesitation * (into - width / (2.0 * math.pi)
+                                             * np.sin(2.0 * math.pi * into / width))
+        return np.diff(minimum_jerk_position(self.start, self.end, clock / self.duration)) \
+            / period
 
 
 def plan_motion(task: ScriptedTask, kind: str, variability: Variability = Variability(),
@@ -155,8 +197,9 @@ def plan_motion(task: ScriptedTask, kind: str, variability: Variability = Variab
     task : a 1-D scripted task (FlipUp, Basket, NAO basket)
     kind : one of ``task.attempt_peaks`` (its failure modes and ``"success"``)
     variability : the spreads drawn from
-    random_state : seed or Generator; the first four draws of its stream are the peak scale,
-        the amplitude scale, the onset jitter and the tremor's seed, in that order
+    random_state : seed or Generator; the first five draws of its stream are the peak scale,
+        the amplitude scale, the onset jitter, the tremor's seed and where the hesitation
+        falls, in that order
 
     Raises
     ------
@@ -171,13 +214,17 @@ def plan_motion(task: ScriptedTask, kind: str, variability: Variability = Variab
     onset = variability.onset + variability.timing_jitter * rng.uniform()
     start = task.start_position
     end = start + amplitude_scale * (task.end_position - start)
-    peak = task.attempt_peaks[kind] * peak_scale
+    peak = task.attempt_peaks[kind] * variability.aim_scale * peak_scale
     # The same family of attempts as the task's sweep: peak = 1.875 |end - start| / duration.
     attempt = Attempt.with_peak(start, end, peak)
+    tremor_seed = int(rng.integers(2**63 - 1))
+    hesitation_start = attempt.duration * rng.uniform(0.2, 0.6)
     return HandMotion(kind=kind, start=start, end=end, onset=onset, duration=attempt.duration,
                       peak_velocity=peak, peak_scale=peak_scale,
-                      amplitude_scale=amplitude_scale,
-                      tremor_seed=int(rng.integers(2**63 - 1)))
+                      amplitude_scale=amplitude_scale, tremor_seed=tremor_seed,
+                      hesitation=variability.hesitation,
+                      hesitation_time=variability.hesitation_time,
+                      hesitation_start=hesitation_start)
 
 
 def tremor(n: int, dt: float, rms: float, band: tuple[float, float],
@@ -250,7 +297,7 @@ class GuidingHand:
         n = math.ceil(validation.positive(horizon, "horizon") / self.dt) + 1
         velocity = np.zeros(n)
         first = round(motion.onset / self.dt)
-        moving = minimum_jerk(motion.start, motion.end, motion.duration, self.dt)[:n - first]
+        moving = motion.velocities(self.dt)[:n - first]
         velocity[first:first + moving.size] = moving
         self.end_period = first + moving.size
         # velocity[k] is the mean over period k, so positions at the period starts are its

@@ -2,6 +2,7 @@
 minimum-jerk reference, tracking a passive joint of the simulated WAM, and the loop that decides
 which states it answers."""
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -162,3 +163,15 @@ def test_the_loop_fails_on_a_late_verdict_and_without_one():
     for k in range(12):
         endless.on_state(k * PERIOD_NS, 0.6, 0.0)
     assert endless.done and "no verdict" in endless.problem
+
+
+def test_a_hesitation_slows_the_motion_on_its_way_and_ends_where_it_would():
+    plain = motion(start=0.6, end=1.0, duration=0.5)
+    hesitant = replace(plain, hesitation=0.8, hesitation_time=0.2, hesitation_start=0.2)
+    v, w = plain.velocities(DT), hesitant.velocities(DT)
+    assert DT * v.sum() == pytest.approx(0.4) and DT * w.sum() == pytest.approx(0.4)
+    assert len(w) * DT == pytest.approx(0.5 + 0.5 * 0.8 * 0.2, abs=DT)
+    np.testing.assert_array_equal(w[:round(0.2 / DT)], v[:round(0.2 / DT)])
+    middle = round(0.3 / DT)                 # the slowdown's middle: the pace at 1 - 0.8
+    assert w[middle] == pytest.approx(0.2 * v[middle], rel=0.1)
+    assert np.any(np.diff(np.sign(np.diff(w))) > 0)      # a dip: the profile has a minimum

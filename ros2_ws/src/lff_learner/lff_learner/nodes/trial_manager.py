@@ -43,6 +43,7 @@ from lff_learner.ros.session_io import DdsLearner, DdsWorld, HumanLabeller, Sess
 from lff_learner.runner import AutoLabeller, SessionResult, SessionRunner
 from lff_learner.session import SessionDirectory, SessionSettings
 from lff_common.bags import BagError
+from lff_common.bags.sets import training_set
 from lff_msgs.action import RunSession
 from lff_msgs.msg import TrialOutcome
 from lff_msgs.srv import LabelTrial
@@ -137,10 +138,7 @@ class TrialManager(Node):
                                    if "LFF_ROOT" in os.environ else None)
         if root is None:
             raise ValueError("no demo_bags given and neither bags_dir nor $LFF_ROOT is set")
-        bags = sorted(str(p.parent) for p in (Path(root) / config.task).glob("*/metadata.yaml"))
-        if not bags:
-            raise ValueError(f"no demonstration bags under {Path(root) / config.task}")
-        return bags
+        return [str(b) for b in training_set(root, config.task, config.demo_set)]
 
     def run(self, goal: RunSession.Goal, feedback: Callable[[Any], None]) -> RunSession.Result:
         """Run (or resume) one session; never raises."""

@@ -40,6 +40,13 @@ with both above it exists within the velocity limits: the harmonic mean stays ne
 failure."""
 
 
+def minimum_jerk_position(q0: float, q1: float, phase: np.ndarray) -> np.ndarray:
+    """Positions [rad] of the minimum-jerk motion from ``q0`` to ``q1`` at ``phase`` = time /
+    motion time (clipped to [0, 1]: at rest before and after)."""
+    s = np.clip(phase, 0.0, 1.0)
+    return q0 + (q1 - q0) * s**3 * (10.0 - 15.0 * s + 6.0 * s**2)
+
+
 def minimum_jerk(q0: float, q1: float, duration: float, dt: float) -> np.ndarray:
     """Velocity commands that move a joint from ``q0`` to ``q1`` along a minimum-jerk profile.
 
@@ -66,9 +73,8 @@ def minimum_jerk(q0: float, q1: float, duration: float, dt: float) -> np.ndarray
     total = validation.positive(duration, "duration")
     period = validation.positive(dt, "dt")
     steps = max(1, math.ceil(total / period - 1e-9))
-    s = np.minimum(np.arange(steps + 1) * period / total, 1.0)
-    position = start + (end - start) * s**3 * (10.0 - 15.0 * s + 6.0 * s**2)
-    return np.diff(position) / period
+    return np.diff(minimum_jerk_position(start, end, np.arange(steps + 1) * period / total)) \
+        / period
 
 
 @dataclass(frozen=True)

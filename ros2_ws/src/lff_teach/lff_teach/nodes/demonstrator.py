@@ -87,7 +87,8 @@ class Demonstrator(Node):
         self.variability = Variability(
             peak_spread=c.peak_spread, amplitude_spread=c.amplitude_spread, onset=c.onset,
             timing_jitter=c.timing_jitter, tremor_amplitude=c.tremor_amplitude,
-            tremor_band=(c.tremor_low, c.tremor_high))
+            tremor_band=(c.tremor_low, c.tremor_high), aim_scale=c.aim_scale,
+            hesitation=c.hesitation, hesitation_time=c.hesitation_time)
         task_name, sim_node, guide_topic = c.task, c.sim_node, c.guide_topic
         frequency, damping_ratio = c.hand_frequency, c.hand_damping_ratio
         self.task = get_task(task_name)
