@@ -13,7 +13,9 @@ trials. The session's seed comes from the job's seed.
 The table has one row per task, method and reward: the sessions that succeeded, the sets
 every one of whose sessions succeeded, the mean +- std of the trials to success over the
 successful sessions, the median with a failed session counted as budget + 1, and what the
-trials did to the robot: the largest commanded |velocity| / limit any trial asked for (the
+trials did to the robot: the successes whose trial the learner had stopped at the edge of the
+demonstrated region (the task then succeeded on the momentum), the largest commanded
+|velocity| / limit any trial asked for (the
 stream bounds what it sends to 1), the farthest any trial got outside the demonstrated
 region [rad], and the trials ended by leaving it. ``paper`` is [GB12]'s figure for the DMM
 (no reward: 4.2 FlipUp, 6.7 Basket; reward: 4.30 +- 0.48, 7.67 +- 0.58). The figure shows each
@@ -60,9 +62,11 @@ def run_job(params: dict, rng_seed: np.random.SeedSequence) -> dict:
     Returns
     -------
     dict
-        ``first_success`` (0: none), ``trials``, ``modes`` (each trial's failure mode, "" for
-        the success), ``peak_limit_fraction``, ``max_excursion`` [rad], ``left_region``
-        (trials), ``session_seed``, ``message``, ``seconds``
+        ``first_success`` (0: none), ``trials``, per trial its ``modes`` (failure mode, "" for
+        the success), ``peaks`` (peak commanded speed [rad/s]), ``excursions`` [rad] and
+        ``left`` (whether it left the demonstrated region), and over the session
+        ``peak_limit_fraction``, ``max_excursion`` [rad], ``left_region`` (trials),
+        ``session_seed``, ``message``, ``seconds``
     """
     import logging
 
@@ -81,6 +85,9 @@ def run_job(params: dict, rng_seed: np.random.SeedSequence) -> dict:
                          on_trial=lambda record, summary: summaries.append(summary))
     return {"first_success": result.first_success, "trials": len(result.records),
             "modes": [r.failure_mode for r in result.records],
+            "peaks": [s.peak_speed for s in summaries],
+            "excursions": [s.max_excursion for s in summaries],
+            "left": [s.stop_reason.startswith(LEFT_REGION) for s in summaries],
             "peak_limit_fraction": max((s.peak_limit_fraction for s in summaries), default=0.0),
             "max_excursion": max((s.max_excursion for s in summaries), default=0.0),
             "left_region": sum(s.stop_reason.startswith(LEFT_REGION) for s in summaries),
@@ -134,8 +141,11 @@ def reduce(results: list[JobResult], options: dict[str, Any]) -> Reduction:
             by_set.setdefault(i.job.params["set"], []).append(i.result["first_success"])
         solved = sum(all(f for f in fs) for fs in by_set.values())
         counted = [f if f else budget + 1 for f in firsts]
+        # a success whose stream the envelope had ended: the arm stopped at the region's edge
+        cut = sum(i.result["left"][i.result["first_success"] - 1] for i in items
+                  if i.result["first_success"])
         rows.append([task, method, "on" if reward else "off", len(by_set), len(items),
-                     len(wins), solved, _mean_std(wins), float(np.median(counted)),
+                     len(wins), cut, solved, _mean_std(wins), float(np.median(counted)),
                      max(i.result["peak_limit_fraction"] for i in items),
                      max(i.result["max_excursion"] for i in items),
                      sum(i.result["left_region"] for i in items),
@@ -155,7 +165,8 @@ def reduce(results: list[JobResult], options: dict[str, Any]) -> Reduction:
         ax.set_title(f"{task} (dotted: no success in {budget} trials)", fontsize="medium")
     for ax in axes:
         ax.legend(fontsize="x-small", ncol=2)
-    table = Table(["task", "method", "reward", "sets", "sessions", "successes", "sets solved",
+    table = Table(["task", "method", "reward", "sets", "sessions", "successes",
+                   "of them left the region", "sets solved",
                    "trials to success", "median (failure = budget + 1)",
                    "largest |command| / limit", "largest excursion [rad]",
                    "trials left region", "trials", "paper (DMM)"], rows, float_format=".3g")

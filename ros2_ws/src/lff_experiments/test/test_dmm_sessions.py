@@ -45,6 +45,7 @@ def test_a_session_job_and_its_row():
     assert result["trials"] == len(result["modes"]) >= 1
     assert 0.0 < result["peak_limit_fraction"] and result["max_excursion"] >= 0.0
     (row,) = reduce([JobResult(job, result)], options()).table.rows
-    assert row[:7] == ("flipup", "mean", "off", 1, 1, int(result["first_success"] > 0),
-                       int(result["first_success"] > 0))
+    won = int(result["first_success"] > 0)
+    assert row[:6] == ("flipup", "mean", "off", 1, 1, won) and row[7] == won
+    assert len(result["peaks"]) == len(result["left"]) == result["trials"]
     assert row[-1] == ""                                  # the paper's figure is the DMM's

@@ -22,6 +22,10 @@
     # covariance floor of every component, a fraction of each standardised dimension's variance; 0:
     # the method's default (dmm 0.2, mean and balanced 1e-6, lff_learner.model.DEFAULT_REG_COVAR)
     reg_covar: 0.0
+    # the velocity floor: fixed (reg_covar) or, beyond the papers, demonstrations (at least the
+    # variance between the demonstrations' velocities in the same state) (one of: fixed,
+    # demonstrations)
+    floor_from: fixed
     # seed of fits, updates and the DMM's random first steps
     seed: 0
     # maximum donut width lambda* [conditional standard deviations]

@@ -12,7 +12,7 @@ from lff_common import interfaces, params
 from lff_common.bags.sets import DEFAULT_SET
 from lff_learner.dmm import EXPLORATION_NORMS
 from lff_learner.envelope import MARGIN_FRACTION
-from lff_learner.model import METHODS
+from lff_learner.model import FLOOR_FROM, METHODS
 from lff_learner.policy import FIRST_STEPS, MULTIWAY, OPTIMIZERS
 from lff_learner.session import LABEL_MODES
 
@@ -48,6 +48,9 @@ LEARNER = params.ParameterTable(interfaces.LEARNER_NODE, [
                   "standardised dimension's variance; 0: the method's default (dmm 0.2, mean "
                   "and balanced 1e-6, lff_learner.model.DEFAULT_REG_COVAR)", minimum=0.0,
                   maximum=0.999),
+    params.string("floor_from", "fixed", "the velocity floor: fixed (reg_covar) or, beyond the "
+                  "papers, demonstrations (at least the variance between the demonstrations' "
+                  "velocities in the same state)", choices=FLOOR_FROM),
     params.integer("seed", 0, "seed of fits, updates and the DMM's random first steps",
                    minimum=0),
     params.double("lambda_max", 3.0, "maximum donut width lambda*", unit="conditional "

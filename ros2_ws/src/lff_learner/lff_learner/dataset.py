@@ -228,3 +228,35 @@ def build_dataset(demos: Sequence[Trajectory], *, smoothing: float = SMOOTHING,
         rest_speed=float(rest_speed),
         region=np.stack([np.min(lows, axis=0), np.max(highs, axis=0)], axis=1),
         robots=tuple(str(d.robot) for d in demos))
+
+
+def velocity_disagreement(points: np.ndarray, demo_index: np.ndarray) -> np.ndarray:
+    """How much the demonstrations disagree on the velocity in the same state: per velocity
+    dimension, the variance of the S demonstrations' velocities there, (S - 1) / (2 S) times
+    the mean squared difference between each point's velocity and that of the nearest point in
+    state (Euclidean) of every other demonstration.
+
+    Parameters
+    ----------
+    points : (N, 2D) rows [xi, xidot], in whatever units the answer should be in
+    demo_index : (N,) each point's demonstration; at least two demonstrations
+
+    Returns
+    -------
+    (D,) the variance in ``points``' velocity units squared
+    """
+    from scipy.spatial import cKDTree
+
+    n = points.shape[1] // 2
+    demos = np.unique(demo_index)
+    if len(demos) < 2:
+        raise ValueError("the disagreement between demonstrations needs at least two of them")
+    squares, count = np.zeros(n), 0
+    for i in demos:
+        mine = points[demo_index == i]
+        for j in demos[demos != i]:
+            theirs = points[demo_index == j]
+            _, nearest = cKDTree(theirs[:, :n]).query(mine[:, :n])
+            squares += ((mine[:, n:] - theirs[nearest, n:]) ** 2).sum(axis=0)
+            count += len(mine)
+    return (len(demos) - 1) / (2 * len(demos)) * squares / count

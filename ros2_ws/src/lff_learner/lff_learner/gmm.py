@@ -36,7 +36,7 @@ class GaussianMixture:
     ----------
     n_components : K, the number of components
     reg_covar : ridge added to the diagonal of every covariance, relative to the weighted variance
-        of that data dimension (on standardised data it equals scikit-learn's absolute
+        of that data dimension (one value for every dimension, or one per dimension) (on standardised data it equals scikit-learn's absolute
         ``reg_covar``); it keeps a cluster of identical points from making a covariance singular
         and makes the fit equivariant to rescaling a dimension. It is fixed by the first fit
         (``covariance_floor_``): a fit warm-started from a model (``init``) adds that model's
@@ -139,10 +139,13 @@ class GaussianMixture:
         X = validation.float_array(X, "X", ndim=2)
         weights = validation.sample_weight(sample_weight, len(X))
         k = validation.count(self.n_components, "n_components", minimum=1)
-        validation.positive(self.reg_covar, "reg_covar", allow_zero=True)
         validation.positive(self.tol, "tol", allow_zero=True)
         validation.count(self.max_iter, "max_iter", minimum=1)
         n_points, d = int((weights > 0).sum()), X.shape[1]
+        relative = validation.float_array(self.reg_covar, "reg_covar")
+        if relative.shape not in ((), (d,)) or (relative < 0).any():
+            raise ValueError(f"reg_covar must be one value >= 0 or {d} of them, got "
+                             f"{self.reg_covar!r}")
         needed = n_parameters(k, d)
         if n_points < needed:
             raise ValueError(f"X has {n_points} points of positive weight, fewer than the "
@@ -150,7 +153,7 @@ class GaussianMixture:
                              f"{d} dimensions: give more data or fewer components")
         mean, std = weighted_mean_std(X, weights)
         floor = getattr(self.init, "covariance_floor_", None)
-        ridge = self.reg_covar * std ** 2 if floor is None else floor
+        ridge = relative * std ** 2 if floor is None else floor
         starts = self._initial_parameters(X, weights, k, ridge, (X - mean) / std)
         best = None
         for start in starts:

@@ -25,7 +25,7 @@ import numpy as np
 from lff_common import validation
 from lff_common.atomic import atomic_write
 
-from .dataset import Dataset, trajectory_points
+from .dataset import Dataset, trajectory_points, velocity_disagreement
 from .envelope import MARGIN_FRACTION, Envelope, Limits
 from .gmm import GaussianMixture, select_by_bic
 from .policy import (BalancedMeanPolicy, DonutPolicy, MeanPolicy, PolicyOptions, VelocityField,
@@ -36,13 +36,18 @@ from .update import sample_and_merge
 
 METHODS = ("dmm", "mean", "balanced")
 #: Each method's covariance floor (``reg_covar``, a fraction of each standardised dimension's
-#: variance). The DMM explores around each component by its own spread: with two smooth
-#: demonstrations BIC otherwise picks components that hug one attempt each (0.005-0.05 of the
-#: gap between the attempts), and their donuts have no room to reach the gap; a floor of 0.2
-#: (no component narrower than 0.45 standard deviations) gives the exploration of [GB12]/001
-#: (bench/bench_sessions.py). The mean-based methods follow the components' regression lines,
-#: which a floor only flattens, so they keep the numerical ridge.
+#: variance), fixed by the fit and kept by every update. The DMM explores around each
+#: component by its own spread: with two smooth demonstrations BIC otherwise picks components
+#: that hug one attempt each (0.005-0.05 of the gap between the attempts), whose donuts have no
+#: room to explore; 0.2 keeps every component at least 0.45 standard deviations wide (a
+#: documented default, not fitted to any task). The mean-based methods follow the components'
+#: regression lines, which a floor only flattens, so they keep the numerical ridge.
 DEFAULT_REG_COVAR = {"dmm": 0.2, "mean": 1e-6, "balanced": 1e-6}
+FLOOR_FROM = ("fixed", "demonstrations")
+"""Where the velocity dimensions' covariance floor comes from: ``fixed`` (``reg_covar``) or,
+beyond the papers, ``demonstrations``: at least the variance between the demonstrations'
+velocities in the same state (:func:`~lff_learner.dataset.velocity_disagreement`), so that
+every component, and so every donut, is as wide as the demonstrators disagreed."""
 FILE_FORMAT = "lff_learner.model/1"
 MIN_TRIAL_POINTS = 10
 """The fewest moving samples a trial needs to be merged (50 ms at 200 Hz): a shorter one says
@@ -305,7 +310,7 @@ class LearnedModel:
             "bic_tables": [{str(k): v for k, v in t.items()} for t in self.bic_tables],
             "last_update": self.last_update, "sources": list(self.sources), "seed": self.seed,
             "robot": None if self.limits is None else self.limits.robot,
-            "mixtures": [{**{p: getattr(m, p) for p in _MIXTURE_PARAMS},
+            "mixtures": [{**{p: _plain(getattr(m, p)) for p in _MIXTURE_PARAMS},
                           **{s: _plain(getattr(m, s)) for s in _MIXTURE_STATS}}
                          for m in self.mixtures],
         }
@@ -351,6 +356,8 @@ class LearnedModel:
 
 
 def _plain(value: Any) -> Any:
+    if isinstance(value, np.ndarray):
+        return value.tolist()
     return value.item() if isinstance(value, np.generic) else value
 
 
@@ -372,7 +379,7 @@ def fit_model(dataset: Dataset, joints: Sequence[str], method: str = "dmm", *,
               k_range: Iterable[int] = range(1, 9), n_init: int = 5,
               random_state: validation.RandomState = None, reward_weighted: bool = False,
               reg_covar: float | None = None, limits: Limits | None = None,
-              **policy_options: Any) -> LearnedModel:
+              floor_from: str = "fixed", **policy_options: Any) -> LearnedModel:
     """Fit the model of ``method`` to a dataset: standardise, then select K by BIC.
 
     Parameters
@@ -390,6 +397,7 @@ def fit_model(dataset: Dataset, joints: Sequence[str], method: str = "dmm", *,
         variance (the data are standardised, so a fraction of 1): the narrowest spread a
         component may claim; kept by the mixtures for their updates. None: the method's
         :data:`DEFAULT_REG_COVAR`
+    floor_from : :data:`FLOOR_FROM`
     **policy_options : fields of :class:`~lff_learner.policy.PolicyOptions` (lambda_max,
         exploration_norm, optimizer, first_step, multiway, start_check, alpha, ...)
 
@@ -406,6 +414,7 @@ def fit_model(dataset: Dataset, joints: Sequence[str], method: str = "dmm", *,
     if len(joints) != dataset.n_dims or len(set(joints)) != len(joints):
         raise ValueError(f"joints must be {dataset.n_dims} distinct names, got {list(joints)}")
     validation.choice(method, "method", METHODS)
+    validation.choice(floor_from, "floor_from", FLOOR_FROM)
     if reg_covar is None:
         reg_covar = DEFAULT_REG_COVAR[method]
     options = PolicyOptions.from_dict(policy_options)
@@ -420,6 +429,11 @@ def fit_model(dataset: Dataset, joints: Sequence[str], method: str = "dmm", *,
             raise ValueError("reward_weighted: every demonstration has zero reward or weight")
     scaler = Standardizer().fit(dataset.X, weights, columns=_column_names(joints))
     Z = scaler.transform(dataset.X)
+    if floor_from == "demonstrations":
+        n = dataset.n_dims
+        floors = np.full(2 * n, float(reg_covar))
+        floors[n:] = np.maximum(floors[n:], velocity_disagreement(Z, dataset.demo_index))
+        reg_covar = floors
     if method == "balanced":
         classes = _balanced_classes(dataset)
         masks = [dataset.labels == c for c in classes]

@@ -392,7 +392,7 @@ def fit_from_bags(bags: list[str], joints: list[str], failure_modes: Sequence[st
     return fit_model(dataset, joints, config.method,
                      k_range=range(config.k_min, config.k_max + 1), n_init=config.restarts,
                      random_state=config.seed, reward_weighted=reward_weighted,
-                     reg_covar=config.reg_covar or None,
+                     reg_covar=config.reg_covar or None, floor_from=config.floor_from,
                      limits=resolve_limits(config, joints, dataset.robots),
                      **{k: getattr(config, k) for k in POLICY_OPTIONS})
 

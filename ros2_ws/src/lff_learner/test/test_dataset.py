@@ -124,3 +124,13 @@ def test_mismatched_joint_counts_are_refused():
 
 def test_an_unknown_reward_is_nan():
     assert math.isnan(Trajectory(np.zeros((3, 1)), np.arange(3.0)).reward)
+
+
+def test_the_disagreement_between_demonstrations_is_their_velocity_variance_in_one_state():
+    from lff_learner.dataset import velocity_disagreement
+    x = np.linspace(0.0, 1.0, 101)
+    points = np.vstack([np.c_[x, np.full_like(x, 1.0)], np.c_[x, np.full_like(x, 2.0)]])
+    index = np.repeat([0, 1], len(x))
+    assert velocity_disagreement(points, index) == pytest.approx([0.25])  # (2 - 1)^2 / 4
+    with pytest.raises(ValueError, match="at least two"):
+        velocity_disagreement(points, np.zeros(len(points), dtype=int))

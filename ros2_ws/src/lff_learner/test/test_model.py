@@ -286,3 +286,17 @@ def test_the_store_skips_unreadable_newest_checkpoints_and_says_which(dmm, tmp_p
     (tmp_path / "model_000003.npz").unlink()
     good.unlink()
     assert store.latest() == (None, None, [])
+
+
+def test_a_floor_from_the_demonstrations_is_at_least_their_disagreement(dataset):
+    from lff_learner.dataset import velocity_disagreement
+    fixed = fit_model(dataset, ["wam/j1"], "dmm", k_range=K_RANGE, n_init=2, random_state=0)
+    spread = fit_model(dataset, ["wam/j1"], "dmm", k_range=K_RANGE, n_init=2, random_state=0,
+                       floor_from="demonstrations")
+    disagreement = velocity_disagreement(spread.scaler.transform(dataset.X),
+                                         dataset.demo_index)
+    assert spread.mixtures[0].covariance_floor_[1] == pytest.approx(
+        max(0.2, disagreement[0]), rel=1e-6)                # standardised data: variance 1
+    assert fixed.mixtures[0].covariance_floor_[1] == pytest.approx(0.2, rel=1e-6)
+    with pytest.raises(ValueError, match="floor_from"):
+        fit_model(dataset, ["wam/j1"], "dmm", floor_from="guess")
