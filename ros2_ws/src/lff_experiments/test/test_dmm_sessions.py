@@ -49,3 +49,19 @@ def test_a_session_job_and_its_row():
     assert row[:6] == ("flipup", "mean", "off", 1, 1, won) and row[7] == won
     assert len(result["peaks"]) == len(result["left"]) == result["trials"]
     assert row[-1] == ""                                  # the paper's figure is the DMM's
+
+
+def test_breadth_jobs_generate_within_the_limits_and_min_drives_to_them():
+    from lff_experiments.dmm_breadth import reduce as reduce_breadth
+    from lff_experiments.dmm_breadth import run_job as breadth_job
+    breadth = registry.get("dmm_breadth")
+    jobs = breadth.jobs(breadth.resolve_options({"bags_dir": str(BAGS), "tasks": "flipup",
+                                                 "sets": "person01", "methods": "mean,min",
+                                                 "trajectories": "2"}), [1])
+    assert [j.key for j in jobs] == ["flipup-person01-mean-s1", "flipup-person01-min-s1"]
+    results = [JobResult(j, breadth_job(dict(j.params), job_seed(0, j.index))) for j in jobs]
+    mean, minimum = (r.result for r in results)
+    assert len(mean["velocities"]) == 2 and mean["peak_limit_fraction"] < 1.0
+    assert minimum["peak_limit_fraction"] == pytest.approx(1.0)   # argmin: at the limit
+    rows = reduce_breadth(results, {}).table.rows
+    assert [r[1] for r in rows] == ["mean", "min"]
