@@ -110,16 +110,23 @@ def test_human_labels_drive_the_session(ros, launch, tmp_path, flipup_demo_bags)
     assert records[1].note == "person 2" and records[1].weight == 2.0
 
 
-def test_learner_killed_mid_session_resumes_without_losing_a_trial(ros, launch, tmp_path,
-                                                                   flipup_demo_bags):
+def mean_session_under_way(ros, launch, tmp_path, bags, max_trials, trials_done):
+    """A mean session of the three nodes, once ``trials_done`` trials have ended: the session,
+    the outcome subscription and the learner's process."""
     start_nodes(launch, tmp_path / "s", method="mean")
     outcomes = ros.subscribe(TrialOutcome, "/trial_manager/trial_outcome",
                              wait_for_publishers=1)
     session = Session(ros)
-    assert session.send(**goal(flipup_demo_bags, tmp_path / "s", method="mean",
-                               max_trials=6)).accepted
-    outcomes.wait_for(2, timeout=120)
-    learner = next(p for p in launch.processes if p.name == "learner")
+    assert session.send(**goal(bags, tmp_path / "s", method="mean",
+                               max_trials=max_trials)).accepted
+    outcomes.wait_for(trials_done, timeout=120)
+    return session, outcomes, next(p for p in launch.processes if p.name == "learner")
+
+
+def test_learner_killed_mid_session_resumes_without_losing_a_trial(ros, launch, tmp_path,
+                                                                   flipup_demo_bags):
+    session, outcomes, learner = mean_session_under_way(ros, launch, tmp_path, flipup_demo_bags,
+                                                        max_trials=6, trials_done=2)
     launch.kill(learner)
     launch.run("lff_learner", "learner", name="learner_again", wait_node="learner",
                params={"method": "mean", "seed": 1,
@@ -282,14 +289,8 @@ def test_a_learner_that_cannot_store_its_model_ends_the_session_without_spending
 
 def test_a_learner_restarted_at_once_costs_the_session_no_long_wait(ros, launch, tmp_path,
                                                                     flipup_demo_bags):
-    start_nodes(launch, tmp_path / "s", method="mean")
-    outcomes = ros.subscribe(TrialOutcome, "/trial_manager/trial_outcome",
-                             wait_for_publishers=1)
-    session = Session(ros)
-    assert session.send(**goal(flipup_demo_bags, tmp_path / "s", method="mean",
-                               max_trials=4)).accepted
-    outcomes.wait_for(1, timeout=120)
-    learner = next(p for p in launch.processes if p.name == "learner")
+    session, outcomes, learner = mean_session_under_way(ros, launch, tmp_path, flipup_demo_bags,
+                                                        max_trials=4, trials_done=1)
     learner.signal_group(signal.SIGKILL)  # and at once a new one, before the graph forgets it
     learner.popen.wait(10)
     launch.run("lff_learner", "learner", name="learner_again",
