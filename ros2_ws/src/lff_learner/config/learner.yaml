@@ -22,6 +22,10 @@
     # covariance floor of every component, a fraction of each standardised dimension's variance; 0:
     # the method's default (dmm 0.2, mean and balanced 1e-6, lff_learner.model.DEFAULT_REG_COVAR)
     reg_covar: 0.0
+    # the velocity floor: fixed (reg_covar) or, beyond the papers, demonstrations (at least the
+    # variance between the demonstrations' velocities in the same state) (one of: fixed,
+    # demonstrations)
+    floor_from: fixed
     # seed of fits, updates and the DMM's random first steps
     seed: 0
     # maximum donut width lambda* [conditional standard deviations]
@@ -32,8 +36,8 @@
     # DMM maximiser: bfgs (with Start Check and Multi-way search, [MRM13]) or gradient (plain
     # gradient ascent, [GB12]) (one of: bfgs, gradient)
     optimizer: bfgs
-    # first velocity of a trajectory: random (a draw from the conditional GMM, [GB12] Algorithm 1)
-    # or mean (the GMR mean, [GB11]) (one of: mean, random)
+    # first velocity of a trajectory: random (a draw from the DMM itself, [GB12] Algorithm 1) or
+    # mean (the GMR mean, [GB11]) (one of: mean, random)
     first_step: random
     # when Multi-way search runs (one of: first, always, never)
     multiway: first

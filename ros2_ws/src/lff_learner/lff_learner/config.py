@@ -9,9 +9,10 @@ from __future__ import annotations
 from typing import Any
 
 from lff_common import interfaces, params
+from lff_common.bags.sets import DEFAULT_SET
 from lff_learner.dmm import EXPLORATION_NORMS
 from lff_learner.envelope import MARGIN_FRACTION
-from lff_learner.model import METHODS
+from lff_learner.model import FLOOR_FROM, METHODS
 from lff_learner.policy import FIRST_STEPS, MULTIWAY, OPTIMIZERS
 from lff_learner.session import LABEL_MODES
 
@@ -47,6 +48,9 @@ LEARNER = params.ParameterTable(interfaces.LEARNER_NODE, [
                   "standardised dimension's variance; 0: the method's default (dmm 0.2, mean "
                   "and balanced 1e-6, lff_learner.model.DEFAULT_REG_COVAR)", minimum=0.0,
                   maximum=0.999),
+    params.string("floor_from", "fixed", "the velocity floor: fixed (reg_covar) or, beyond the "
+                  "papers, demonstrations (at least the variance between the demonstrations' "
+                  "velocities in the same state)", choices=FLOOR_FROM),
     params.integer("seed", 0, "seed of fits, updates and the DMM's random first steps",
                    minimum=0),
     params.double("lambda_max", 3.0, "maximum donut width lambda*", unit="conditional "
@@ -57,7 +61,7 @@ LEARNER = params.ParameterTable(interfaces.LEARNER_NODE, [
                   "search, [MRM13]) or gradient (plain gradient ascent, [GB12])",
                   choices=OPTIMIZERS),
     params.string("first_step", "random", "first velocity of a trajectory: random (a draw "
-                  "from the conditional GMM, [GB12] Algorithm 1) or mean (the GMR mean, "
+                  "from the DMM itself, [GB12] Algorithm 1) or mean (the GMR mean, "
                   "[GB11])", choices=FIRST_STEPS),
     params.string("multiway", "first", "when Multi-way search runs", choices=MULTIWAY),
     params.double("alpha", 0.5, "Balanced Mean mixing ratio (weight of the first class, "
@@ -98,9 +102,12 @@ TRIAL_MANAGER = params.ParameterTable(interfaces.TRIAL_MANAGER_NODE, [
                   "task name)", allow_empty=False),
     params.string("robot", "", "robot of the task, stored in trial bags; empty: the sim's "
                   "report"),
-    params.strings("demo_bags", "demonstration bags; empty: every bag under "
+    params.strings("demo_bags", "demonstration bags; empty: the training set demo_set under "
                    "<bags_dir>/<task>/"),
     params.string("bags_dir", "", "where the shipped demonstrations are; empty: $LFF_ROOT/bags"),
+    params.string("demo_set", "", "training set of <bags_dir>/<task>/ used when demo_bags is "
+                  f"empty (a demonstrator's directory); empty: {DEFAULT_SET}, or the task's "
+                  "only set"),
     params.string("method", "dmm", "learner method", choices=METHODS),
     params.integer("max_trials", 20, "trial budget of a session", minimum=1),
     params.string("label_mode", "auto", "auto (the sim's task monitor) or human "

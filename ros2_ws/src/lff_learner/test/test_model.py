@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from lff_learner.dataset import Trajectory, build_dataset, trajectory_points
-from lff_learner.model import LearnedModel, fit_model
+from lff_learner.model import STILL_SPEED, LearnedModel, fit_model
 from lff_learner.policy import BalancedMeanPolicy, DonutPolicy, MeanPolicy
 from lff_learner.rollout import rollout
 
@@ -80,7 +80,7 @@ def test_reward_weighting_ignores_a_zero_reward_demonstration():
 def test_update_returns_a_new_model_with_the_trial_merged(dmm):
     t, x = motion(1.7, 7)                      # faster than every demonstration
     points, _ = trajectory_points(x[:, None], t, smoothing=dmm.smoothing,
-                                  rest_speed=dmm.rest_speed)
+                                  rest_speed=STILL_SPEED)
     trial = dmm.scaler.transform(points)
     updated = dmm.update(x[:, None], 0.002, success=False, failure_mode="too_much", reward=0.7,
                          random_state=0)
@@ -126,6 +126,20 @@ def test_bad_updates_are_refused(dmm):
         dmm.update(x[:, None], t, weight=-1.0)
 
 
+def test_a_trial_is_merged_whole_creeping_and_settling_included(dmm):
+    """Trials are not trimmed at rest: a trial slower than rest_speed all along is merged, and
+    one that settles keeps its slow end; only samples that did not move are dropped."""
+    t = np.arange(0.0, 1.0, 0.002)
+    creeping = 1.2 + 0.02 * t                       # 0.02 rad/s, below rest_speed 0.05
+    model = dmm.update(creeping[:, None], 0.002, random_state=0)
+    assert model.last_update["n_points"] == len(t) - 1
+    settling = 1.2 + 0.3 * (1.0 - np.exp(-t / 0.1))    # below rest_speed after 0.41 s
+    model = dmm.update(settling[:, None], 0.002, random_state=0)
+    assert model.last_update["n_points"] >= len(t) - 10
+    with pytest.raises(ValueError, match="never moves"):
+        dmm.update(np.full((100, 1), 1.2), 0.002)
+
+
 def test_saved_and_loaded_model_serves_identical_velocities(dmm, tmp_path):
     model = dmm.update(motion(1.2, 12)[1][:, None], 0.002, random_state=2, reward=0.5)
     path = tmp_path / "models" / "flipup.npz"
@@ -135,6 +149,11 @@ def test_saved_and_loaded_model_serves_identical_velocities(dmm, tmp_path):
     assert loaded.joints == model.joints and loaded.n_updates == 1
     assert loaded.bic == pytest.approx(model.bic, rel=1e-12)
     assert loaded.bic_tables == model.bic_tables and loaded.options == model.options
+    # the floor the first fit fixed goes on with the model: the next update must not re-measure it
+    np.testing.assert_array_equal(loaded.mixtures[0].covariance_floor_,
+                                  dmm.mixtures[0].covariance_floor_)
+    np.testing.assert_array_equal(model.mixtures[0].covariance_floor_,
+                                  dmm.mixtures[0].covariance_floor_)
     for options in (model.options, replace(model.options, first_step="random")):
         a = rollout(replace(model, options=options).policy(5), [0.0], model.dt,
                     max_duration=0.5, min_speed=0.0)
@@ -267,3 +286,17 @@ def test_the_store_skips_unreadable_newest_checkpoints_and_says_which(dmm, tmp_p
     (tmp_path / "model_000003.npz").unlink()
     good.unlink()
     assert store.latest() == (None, None, [])
+
+
+def test_a_floor_from_the_demonstrations_is_at_least_their_disagreement(dataset):
+    from lff_learner.dataset import velocity_disagreement
+    fixed = fit_model(dataset, ["wam/j1"], "dmm", k_range=K_RANGE, n_init=2, random_state=0)
+    spread = fit_model(dataset, ["wam/j1"], "dmm", k_range=K_RANGE, n_init=2, random_state=0,
+                       floor_from="demonstrations")
+    disagreement = velocity_disagreement(spread.scaler.transform(dataset.X),
+                                         dataset.demo_index)
+    assert spread.mixtures[0].covariance_floor_[1] == pytest.approx(
+        max(0.2, disagreement[0]), rel=1e-6)                # standardised data: variance 1
+    assert fixed.mixtures[0].covariance_floor_[1] == pytest.approx(0.2, rel=1e-6)
+    with pytest.raises(ValueError, match="floor_from"):
+        fit_model(dataset, ["wam/j1"], "dmm", floor_from="guess")
