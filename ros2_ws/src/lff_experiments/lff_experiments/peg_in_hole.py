@@ -21,6 +21,7 @@ from typing import Any, Iterator
 import numpy as np
 
 from .experiment import Experiment, ExperimentError, JobResult, Option, Reduction
+from .options import bags_dir
 from .registry import register
 from .table import Table
 
@@ -31,7 +32,7 @@ LABELS = {"success_failure": "success and failure", "success_only": "success onl
 
 
 def _default_bags() -> str:
-    return str(Path(__file__).resolve().parents[4] / "bags" / "peg_in_hole")
+    return str(bags_dir("") / "peg_in_hole")
 
 
 def run_job(params: dict, rng_seed: Any) -> dict:
@@ -106,7 +107,7 @@ EXPERIMENT = register(Experiment(
     job_function=run_job, make_jobs=make_jobs, reduce=reduce,
     options={"conditions": Option(",".join(CONDITIONS), "comma-separated conditions"),
              "episodes": Option(10, "learning episodes per session ([HDM20]: 10)"),
-             "bags": Option("", "directory of the device demonstrations (default: the "
-                                "shipped bags/peg_in_hole)")},
+             "bags": Option("", "directory of the device demonstrations (default: "
+                                "$LFF_ROOT/bags/peg_in_hole)")},
     default_seeds=10,
 ))

@@ -48,7 +48,7 @@ def header_stamp_ns(cdr: bytes | bytearray | memoryview) -> int:
 def time_message(seconds: float) -> Any:
     """builtin_interfaces/Time for ``seconds`` [s] >= 0."""
     sec, nanosec = divmod(seconds_to_ns(seconds), NANOSECONDS)
-    return _type("builtin_interfaces/msg/Time")(sec=sec, nanosec=nanosec)
+    return message_type("builtin_interfaces/msg/Time")(sec=sec, nanosec=nanosec)
 
 
 def time_seconds(stamp: Any) -> float:
@@ -58,7 +58,7 @@ def time_seconds(stamp: Any) -> float:
 
 def header_message(stamp: float, frame_id: str = "") -> Any:
     """std_msgs/Header with ``stamp`` [s] and ``frame_id``."""
-    return _type("std_msgs/msg/Header")(stamp=time_message(stamp),
+    return message_type("std_msgs/msg/Header")(stamp=time_message(stamp),
                                         frame_id=validation.text(frame_id, "frame_id"))
 
 
@@ -85,7 +85,7 @@ def joint_state_message(names: Sequence[str], positions: Sequence[float], *,
             raise ValueError(f"{name} must hold one value per joint ({len(joints)})"
                              f"{' or none' if optional else ''}, got {array.size}")
         arrays[name] = array
-    return _type(JOINT_STATE_TYPE)(header=header_message(stamp, frame_id), name=joints,
+    return message_type(JOINT_STATE_TYPE)(header=header_message(stamp, frame_id), name=joints,
                                    position=arrays["positions"],
                                    velocity=arrays["velocities"], effort=arrays["efforts"])
 
@@ -94,7 +94,7 @@ def demo_info_message(info: DemoInfoData) -> Any:
     """lff_msgs/DemoInfo from :class:`DemoInfoData` (its ``stamp`` goes into the header)."""
     if not isinstance(info, DemoInfoData):
         raise ValueError(f"info must be a DemoInfoData, got {type(info).__name__}")
-    return _type(DEMO_INFO_TYPE)(
+    return message_type(DEMO_INFO_TYPE)(
         header=header_message(info.stamp), task=info.task, robot=info.robot,
         joints=list(info.joints), labelled=info.labelled, success=info.success,
         failure_mode=info.failure_mode, reward=info.reward, demonstrator=info.demonstrator,
@@ -116,11 +116,11 @@ def trial_outcome_message(outcome: TrialOutcomeData) -> Any:
     if not isinstance(outcome, TrialOutcomeData):
         raise ValueError(f"outcome must be a TrialOutcomeData, got {type(outcome).__name__}")
     sec, nanosec = divmod(seconds_to_ns(outcome.duration, "duration"), NANOSECONDS)
-    return _type(TRIAL_OUTCOME_TYPE)(
+    return message_type(TRIAL_OUTCOME_TYPE)(
         header=header_message(outcome.stamp), trial_id=outcome.trial_id, task=outcome.task,
         robot=outcome.robot, success=outcome.success, label_source=outcome.label_source,
         reward=outcome.reward, grade=outcome.grade,
-        duration=_type("builtin_interfaces/msg/Duration")(sec=sec, nanosec=nanosec),
+        duration=message_type("builtin_interfaces/msg/Duration")(sec=sec, nanosec=nanosec),
         bag_path=outcome.bag_path, note=outcome.note, failure_mode=outcome.failure_mode)
 
 
@@ -139,8 +139,8 @@ def skeleton_message(frame: SkeletonFrame) -> Any:
     """lff_msgs/Skeleton from a :class:`~lff_teach.skeleton.SkeletonFrame` (raw values kept)."""
     if not isinstance(frame, SkeletonFrame):
         raise ValueError(f"frame must be a SkeletonFrame, got {type(frame).__name__}")
-    point = _type("geometry_msgs/msg/Point")
-    return _type(SKELETON_TYPE)(
+    point = message_type("geometry_msgs/msg/Point")
+    return message_type(SKELETON_TYPE)(
         header=header_message(frame.stamp, frame.frame_id),
         joint_names=list(frame.joint_names),
         positions=[point(x=float(x), y=float(y), z=float(z)) for x, y, z in frame.positions],
@@ -163,11 +163,12 @@ def skeleton_frame(message: Any, log_time_ns: int = 0) -> SkeletonFrame:
 def float64_multi_array_message(data: Sequence[float]) -> Any:
     """std_msgs/Float64MultiArray with an empty layout, as a JointGroupVelocityController
     command (finite values)."""
-    layout = _type("std_msgs/msg/MultiArrayLayout")(dim=[], data_offset=0)
-    return _type(FLOAT64_MULTI_ARRAY_TYPE)(
+    layout = message_type("std_msgs/msg/MultiArrayLayout")(dim=[], data_offset=0)
+    return message_type(FLOAT64_MULTI_ARRAY_TYPE)(
         layout=layout, data=validation.float_array(data, "data", ndim=1))
 
 
-def _type(msgtype: str) -> Any:
+def message_type(msgtype: str) -> Any:
+    """The type-store class of ``msgtype`` (e.g. ``"geometry_msgs/msg/Pose"``)."""
     return typestore().types[msgtype]
 

@@ -18,7 +18,7 @@ import numpy as np
 from lff_common import validation
 from lff_common.bags.errors import BagError
 from lff_common.bags.layout import DEMO_INFO_TOPIC, POSE_STAMPED_TYPE, TRACKED_POSE_TOPIC
-from lff_common.bags.messages import _type, demo_info_data, header_message, time_seconds
+from lff_common.bags.messages import message_type, demo_info_data, header_message, time_seconds
 from lff_common.bags.reader import read_bag
 from lff_common.bags.records import DemoInfoData
 
@@ -35,10 +35,10 @@ def pose_stamped_message(position: Sequence[float] | np.ndarray,
     (w, x, y, z, MuJoCo's order), shape (4,), at ``stamp`` [s]."""
     p = validation.float_array(position, "position", shape=(3,))
     q = validation.float_array(quaternion, "quaternion", shape=(4,))
-    pose = _type("geometry_msgs/msg/Pose")(
-        position=_type("geometry_msgs/msg/Point")(x=p[0], y=p[1], z=p[2]),
-        orientation=_type("geometry_msgs/msg/Quaternion")(x=q[1], y=q[2], z=q[3], w=q[0]))
-    return _type(POSE_STAMPED_TYPE)(header=header_message(stamp, frame_id), pose=pose)
+    pose = message_type("geometry_msgs/msg/Pose")(
+        position=message_type("geometry_msgs/msg/Point")(x=p[0], y=p[1], z=p[2]),
+        orientation=message_type("geometry_msgs/msg/Quaternion")(x=q[1], y=q[2], z=q[3], w=q[0]))
+    return message_type(POSE_STAMPED_TYPE)(header=header_message(stamp, frame_id), pose=pose)
 
 
 def pose_arrays(message: Any) -> tuple[float, np.ndarray, np.ndarray]:
