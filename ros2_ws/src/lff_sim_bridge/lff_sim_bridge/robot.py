@@ -4,7 +4,8 @@ A robot is one MJCF file, ``models/<name>.xml``, and everything the rest of the 
 know about it is in that file (lff_sim_bridge/README.md, "Model files"):
 
 - hinge joints named like the robot's ROS joints, ``range`` = position limits [rad] and
-  ``actuatorfrcrange`` = effort limits [N m];
+  ``actuatorfrcrange`` = effort limits [N m]; slide joints (gripper fingers) likewise in m and N,
+  their velocity limits in m/s;
 - one ``<velocity>`` actuator per joint, named like its joint, ``ctrlrange`` = velocity limit
   [rad/s] and ``forcerange`` = effort limit [N m];
 - a joint that mimics another (NAO's RHipYawPitch) has no actuator and follows its leader
@@ -40,10 +41,12 @@ class Robot:
     joint_names : every joint the robot reports (ROS names, model order), shape (n,)
     actuated_joints : the joints with a velocity servo (all but mimic joints), model order
     mimic : follower joint name -> the joint it copies
-    lower, upper : position limits [rad], shape (n,)
-    velocity_limit : [rad/s], shape (n,)
-    effort_limit : [N m], shape (n,)
-    home : home pose [rad], shape (n,)
+    prismatic : the slide joints (units m, m/s, N; every other joint is a hinge: rad, rad/s,
+        N m)
+    lower, upper : position limits [rad or m], shape (n,)
+    velocity_limit : [rad/s or m/s], shape (n,)
+    effort_limit : [N m or N], shape (n,)
+    home : home pose [rad or m], shape (n,)
     """
 
     name: str
@@ -51,6 +54,7 @@ class Robot:
     joint_names: tuple[str, ...]
     actuated_joints: tuple[str, ...]
     mimic: Mapping[str, str]
+    prismatic: tuple[str, ...]
     lower: np.ndarray
     upper: np.ndarray
     velocity_limit: np.ndarray
@@ -65,6 +69,10 @@ class Robot:
             raise ValueError(f"joint: {joint!r} is not a joint of {self.name}; expected one of "
                              f"{', '.join(self.joint_names)}") from None
 
+    def unit(self, joint: str) -> str:
+        """The position unit of ``joint``: ``"m"`` for a slide joint, else ``"rad"``."""
+        return "m" if joint in self.prismatic else "rad"
+
     def indices(self, joints: Sequence[str]) -> np.ndarray:
         """Positions of ``joints`` in :attr:`joint_names`, shape (len(joints),)."""
         return np.array([self.index(j) for j in joints], dtype=int)
@@ -76,7 +84,7 @@ class Robot:
         Parameters
         ----------
         joints : joint names, length m
-        position : [rad], length m, in ``joints`` order
+        position : [rad, m for slide joints], length m, in ``joints`` order
         field : the argument's name, used in error messages
 
         Returns
@@ -97,8 +105,9 @@ class Robot:
         idx = self.indices(joints)
         for joint, value, lo, hi in zip(joints, q, self.lower[idx], self.upper[idx]):
             if not (np.isfinite(value) and lo <= value <= hi):
-                raise ValueError(f"{field}: {joint} = {value} rad is outside its range "
-                                 f"[{lo}, {hi}] rad")
+                unit = self.unit(joint)
+                raise ValueError(f"{field}: {joint} = {value} {unit} is outside its range "
+                                 f"[{lo}, {hi}] {unit}")
         return q
 
 
@@ -124,9 +133,12 @@ def load_robot(name: str) -> Robot:
 def read_robot(model: mujoco.MjModel, name: str, path: Path) -> Robot:
     """The :class:`Robot` facts of a compiled robot-only model (see the module docstring)."""
     joints = tuple(model.joint(j).name for j in range(model.njnt))
+    kinds = (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))
     for j, joint in enumerate(joints):
-        if model.jnt_type[j] != mujoco.mjtJoint.mjJNT_HINGE or not model.jnt_limited[j]:
-            raise ValueError(f"{path}: joint {joint!r} must be a hinge with a range")
+        if int(model.jnt_type[j]) not in kinds or not model.jnt_limited[j]:
+            raise ValueError(f"{path}: joint {joint!r} must be a hinge or a slide with a range")
+    prismatic = tuple(joint for j, joint in enumerate(joints)
+                      if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_SLIDE)
     mimic = _mimic_joints(model, path)
     actuator_of = {}
     for a in range(model.nu):
@@ -147,7 +159,7 @@ def read_robot(model: mujoco.MjModel, name: str, path: Path) -> Robot:
                          for j in joints])
     robot = Robot(
         name=name, path=path, joint_names=joints, actuated_joints=actuated,
-        mimic=MappingProxyType(mimic),
+        mimic=MappingProxyType(mimic), prismatic=prismatic,
         lower=_frozen(model.jnt_range[ids, 0]), upper=_frozen(model.jnt_range[ids, 1]),
         velocity_limit=_frozen(velocity), effort_limit=_frozen(model.jnt_actfrcrange[ids, 1]),
         home=_frozen(model.key_qpos[key, model.jnt_qposadr[ids]]))

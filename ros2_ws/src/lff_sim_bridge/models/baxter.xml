@@ -1,9 +1,18 @@
 <!--
-Rethink Robotics Baxter: two 7 DOF arms and the head pan joint, written for this project from the
-published kinematics in docs/robots.md (RethinkRobotics baxter_common
-baxter_description). The pedestal and the torso are fixed to the world, the torso frame ("base")
-0.93 m above the floor; head_nod is not modelled (the issue asks for the 14 arm joints and
-head_pan).
+Rethink Robotics Baxter: two 7 DOF arms, the head pan joint and an electric parallel gripper on
+each hand, written for this project from the published kinematics in docs/robots.md
+(RethinkRobotics baxter_common baxter_description, rethink_ee_description's electric gripper).
+The pedestal and the torso are fixed to the world, the torso frame ("base") 0.93 m above the
+floor; head_nod is not modelled.
+
+The grippers: two driven fingers per hand (l_gripper_l_finger_joint, l_gripper_r_finger_joint,
+r_gripper_..., the driver's names), each a slide joint along the hand's y with its own velocity
+servo (units m, m/s, N), 0 = closed (inner faces 20 mm apart), 0.04 m = open (100 mm apart).
+The real gripper's fingers travel 20.8 mm each and are mounted in one of several slots per object;
+the model's fingers travel 40 mm so that one setting grasps both objects of the grasp task (a
+50 mm cuboid, a 70 mm mug). kv = 100 N s/m (a blocked finger whose servo reference is 15 mm
+ahead pushes with its 20 N effort limit), velocity limit 0.1 m/s, finger pads friction 1.2.
+Sites `<side>_gripper_l_tip` / `_r_tip` mark the pads' centres near the fingertips.
 
 What the file holds (lff_sim_bridge/README.md, "Model files"):
   - joints named like the ROS driver's (left_s0 ... right_w2, head_pan), `range` = joint limits
@@ -36,6 +45,11 @@ mirrored) and in the ROS prefix.
     </default>
     <default class="small">
       <joint armature="0.05" actuatorfrcrange="-15 15"/>
+    </default>
+    <default class="finger">
+      <joint type="slide" armature="0.05" damping="0.5" actuatorfrcrange="-20 20"/>
+      <geom type="box" size="0.01 0.005 0.05" mass="0.02" friction="1.2 0.01 0.001"
+            rgba="0.2 0.2 0.22 1"/>
     </default>
   </default>
 
@@ -100,6 +114,18 @@ mirrored) and in the ROS prefix.
                         <geom name="left_hand" type="box" size="0.03 0.05 0.015"
                               pos="0 0 -0.015" mass="0.191" rgba="0.2 0.2 0.22 1"/>
                         <site name="left_gripper" pos="0 0 0" size="0.01" rgba="1 0.5 0 1"/>
+                        <!-- Rethink electric parallel gripper: two driven fingers sliding along the hand's y
+                             (0 closed, inner faces 20 mm apart; open 100 mm apart). -->
+                        <body name="left_gripper_l_finger" gravcomp="1">
+                          <joint name="l_gripper_l_finger_joint" class="finger" axis="0 1 0" range="0 0.04"/>
+                          <geom name="left_gripper_l_finger" class="finger" pos="0 0.015 0.05"/>
+                          <site name="left_gripper_l_tip" pos="0 0.01 0.09" size="0.005" rgba="0 0.6 1 1"/>
+                        </body>
+                        <body name="left_gripper_r_finger" gravcomp="1">
+                          <joint name="l_gripper_r_finger_joint" class="finger" axis="0 1 0" range="-0.04 0"/>
+                          <geom name="left_gripper_r_finger" class="finger" pos="0 -0.015 0.05"/>
+                          <site name="left_gripper_r_tip" pos="0 -0.01 0.09" size="0.005" rgba="0 0.6 1 1"/>
+                        </body>
                       </body>
                     </body>
                   </body>
@@ -149,6 +175,18 @@ mirrored) and in the ROS prefix.
                         <geom name="right_hand" type="box" size="0.03 0.05 0.015"
                               pos="0 0 -0.015" mass="0.191" rgba="0.2 0.2 0.22 1"/>
                         <site name="right_gripper" pos="0 0 0" size="0.01" rgba="1 0.5 0 1"/>
+                        <!-- Rethink electric parallel gripper: two driven fingers sliding along the hand's y
+                             (0 closed, inner faces 20 mm apart; open 100 mm apart). -->
+                        <body name="right_gripper_l_finger" gravcomp="1">
+                          <joint name="r_gripper_l_finger_joint" class="finger" axis="0 1 0" range="0 0.04"/>
+                          <geom name="right_gripper_l_finger" class="finger" pos="0 0.015 0.05"/>
+                          <site name="right_gripper_l_tip" pos="0 0.01 0.09" size="0.005" rgba="0 0.6 1 1"/>
+                        </body>
+                        <body name="right_gripper_r_finger" gravcomp="1">
+                          <joint name="r_gripper_r_finger_joint" class="finger" axis="0 1 0" range="-0.04 0"/>
+                          <geom name="right_gripper_r_finger" class="finger" pos="0 -0.015 0.05"/>
+                          <site name="right_gripper_r_tip" pos="0 -0.01 0.09" size="0.005" rgba="0 0.6 1 1"/>
+                        </body>
                       </body>
                     </body>
                   </body>
@@ -177,6 +215,10 @@ mirrored) and in the ROS prefix.
     <velocity name="left_w0" joint="left_w0" kv="7.4" ctrlrange="-4.0 4.0" forcerange="-15 15"/>
     <velocity name="left_w1" joint="left_w1" kv="7" ctrlrange="-4.0 4.0" forcerange="-15 15"/>
     <velocity name="left_w2" joint="left_w2" kv="5" ctrlrange="-4.0 4.0" forcerange="-15 15"/>
+    <velocity name="l_gripper_l_finger_joint" joint="l_gripper_l_finger_joint" kv="100"
+              ctrlrange="-0.1 0.1" forcerange="-20 20"/>
+    <velocity name="l_gripper_r_finger_joint" joint="l_gripper_r_finger_joint" kv="100"
+              ctrlrange="-0.1 0.1" forcerange="-20 20"/>
     <velocity name="right_s0" joint="right_s0" kv="310" ctrlrange="-1.5 1.5" forcerange="-50 50"/>
     <velocity name="right_s1" joint="right_s1" kv="260" ctrlrange="-1.5 1.5" forcerange="-50 50"/>
     <velocity name="right_e0" joint="right_e0" kv="65" ctrlrange="-1.5 1.5" forcerange="-50 50"/>
@@ -184,11 +226,17 @@ mirrored) and in the ROS prefix.
     <velocity name="right_w0" joint="right_w0" kv="7.4" ctrlrange="-4.0 4.0" forcerange="-15 15"/>
     <velocity name="right_w1" joint="right_w1" kv="7" ctrlrange="-4.0 4.0" forcerange="-15 15"/>
     <velocity name="right_w2" joint="right_w2" kv="5" ctrlrange="-4.0 4.0" forcerange="-15 15"/>
+    <velocity name="r_gripper_l_finger_joint" joint="r_gripper_l_finger_joint" kv="100"
+              ctrlrange="-0.1 0.1" forcerange="-20 20"/>
+    <velocity name="r_gripper_r_finger_joint" joint="r_gripper_r_finger_joint" kv="100"
+              ctrlrange="-0.1 0.1" forcerange="-20 20"/>
   </actuator>
 
   <keyframe>
-    <!-- Baxter's "neutral" pose (baxter_interface move_to_neutral), head facing forward; joint
-         order as in the file: head_pan, left s0 s1 e0 e1 w0 w1 w2, right s0 ... w2. -->
-    <key name="home" qpos="0  0 -0.55 0 0.75 0 1.26 0  0 -0.55 0 0.75 0 1.26 0"/>
+    <!-- Baxter's "neutral" pose (baxter_interface move_to_neutral), head facing forward, grippers
+         open; joint order as in the file: head_pan, left s0 s1 e0 e1 w0 w1 w2, its fingers l r,
+         right s0 ... w2, its fingers l r. -->
+    <key name="home"
+         qpos="0  0 -0.55 0 0.75 0 1.26 0 0.04 -0.04  0 -0.55 0 0.75 0 1.26 0 0.04 -0.04"/>
   </keyframe>
 </mujoco>

@@ -36,6 +36,7 @@ _UR5 = [
 
 
 def _baxter_arm(side):
+    """An arm's 7 joints, then its gripper's two fingers (slide joints: m, m/s, N)."""
     return [
         (f"{side}_s0", -1.70168, 1.70168, 1.5, 50.0),
         (f"{side}_s1", -2.147, 1.047, 1.5, 50.0),
@@ -44,6 +45,8 @@ def _baxter_arm(side):
         (f"{side}_w0", -3.059, 3.059, 4.0, 15.0),
         (f"{side}_w1", -1.5708, 2.094, 4.0, 15.0),
         (f"{side}_w2", -3.059, 3.059, 4.0, 15.0),
+        (f"{side[0]}_gripper_l_finger_joint", 0.0, 0.04, 0.1, 20.0),
+        (f"{side[0]}_gripper_r_finger_joint", -0.04, 0.0, 0.1, 20.0),
     ]
 
 
@@ -136,10 +139,11 @@ def test_joint_names_and_count_are_the_ros_names(robot):
 
 
 def test_joint_counts_match_the_issue():
-    # wam 7, ur5 6, baxter 14 arm joints + head_pan, nao 26 reported joints with 25 DOF.
+    # wam 7, ur5 6, baxter 14 arm joints + head_pan + 2 x 2 gripper fingers, nao 26 reported
+    # joints with 25 DOF.
     counts = {r: (len(load_robot(r).joint_names), len(load_robot(r).actuated_joints))
               for r in ROBOT_NAMES}
-    assert counts == {"wam": (7, 7), "ur5": (6, 6), "baxter": (15, 15), "nao": (26, 25)}
+    assert counts == {"wam": (7, 7), "ur5": (6, 6), "baxter": (19, 19), "nao": (26, 25)}
 
 
 @pytest.mark.parametrize("robot", ROBOT_NAMES)
@@ -229,6 +233,25 @@ def test_nao_right_hip_yaw_pitch_mimics_the_left():
 def test_unknown_robot_is_a_value_error_naming_the_choices():
     with pytest.raises(ValueError, match="robot: unknown robot 'pr2'.*wam, ur5, baxter, nao"):
         load_robot("pr2")
+
+
+def test_baxter_gripper_fingers_are_slide_joints_in_metres():
+    baxter = load_robot("baxter")
+    fingers = tuple(f"{s}_gripper_{f}_finger_joint" for s in "lr" for f in "lr")
+    assert baxter.prismatic == fingers
+    assert baxter.unit("r_gripper_l_finger_joint") == "m" and baxter.unit("right_s0") == "rad"
+    with pytest.raises(ValueError, match=r"r_gripper_l_finger_joint = 0.05 m is outside its "
+                                         r"range \[0.0, 0.04\] m"):
+        baxter.check_position(["r_gripper_l_finger_joint"], [0.05])
+    # home: both grippers open, the inner faces of the finger pads 100 mm apart
+    model = _compiled("baxter")
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    mujoco.mj_forward(model, data)
+    for side in ("left", "right"):
+        gap = np.linalg.norm(data.site(f"{side}_gripper_l_tip").xpos
+                             - data.site(f"{side}_gripper_r_tip").xpos)
+        assert gap == pytest.approx(0.10, abs=1e-9)
 
 
 def test_robot_checks_positions_against_its_limits():
