@@ -21,6 +21,11 @@ domain of its own (``--domain``; the loopback settings of env.sh):
    the NAO basket's refinement target (the task's start and end positions) and the skeleton
    demonstrator, stamps from a fixed origin. A throw whose bag lacks some of the frames sent is
    streamed again. Throws the refinement rejects are not shipped (listed).
+4. Grasp demonstrations (``grasp``): 120 per object, [XLZ19]'s split (cuboid 87 successes /
+   33 failures, mug 76 / 44), by the scripted teleoperators in the in-process grasp sim
+   (:func:`lff_teach.grasp_demos.record_grasp_demonstrations`, seeds from 0), labelled by the
+   sim's grasp check; ``<out>/grasp/<object>/grasp_<object>_<seed>``. Written with
+   ``write_demo_bag``, not yet recorded through the teach node.
 3. NAO labels: each refined throw is executed by the NAO in the in-process Simulation
    (:func:`lff_teach.replay.replay`) and its bag relabelled with the verdict, failure mode and
    reward (``rewrite_demo_info``). ``<out>/nao_basket/actorNN_repR/``.
@@ -42,6 +47,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 WAM_TASKS = ("flipup", "basket")
+GRASP_OBJECTS = ("cuboid", "mug")
 FIRST_SEED = 1
 """Seed of the first try of every WAM demonstration."""
 SEED_TRIES = 10
@@ -62,8 +68,9 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--out", type=Path, default=ROOT / "bags",
                         help="where the bags go (default: %(default)s)")
-    parser.add_argument("--tasks", nargs="+", default=[*WAM_TASKS, "nao_basket"],
-                        choices=[*WAM_TASKS, "nao_basket"], help="what to make (default: all)")
+    parser.add_argument("--tasks", nargs="+", default=[*WAM_TASKS, "nao_basket", "grasp"],
+                        choices=[*WAM_TASKS, "nao_basket", "grasp"],
+                        help="what to make (default: all)")
     parser.add_argument("--force", action="store_true",
                         help="replace existing <out>/<task>/ directories")
     parser.add_argument("--domain", type=int, default=100 + os.getpid() % 100,
@@ -232,6 +239,17 @@ def main(argv: list[str]) -> int:
     staged = work / "bags"
     print(f"make_bags: DDS domain {args.domain}, work directory {work}", flush=True)
     for task in args.tasks:
+        if task == "grasp":
+            from lff_teach.grasp_demos import record_grasp_demonstrations
+
+            for obj in GRASP_OBJECTS:
+                print(f"grasp/{obj}: 120 teleoperated demonstrations", flush=True)
+                counts = record_grasp_demonstrations(obj, staged / task / obj,
+                                                     log=lambda line: None)
+                print(f"  {counts['successes']} successes, {counts['failures']} failures kept "
+                      f"of {counts['tried']} attempts (success rate "
+                      f"{counts['success_rate']:.0%})", flush=True)
+            continue
         if task == "nao_basket":
             print("nao_basket: 36 synthetic throws at 30 fps (about 2.5 min)", flush=True)
             for line in nao_throws(runner, staged / task):
@@ -248,7 +266,7 @@ def main(argv: list[str]) -> int:
             shutil.rmtree(target)
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.move(str(staged / task), target)
-        bags = sorted(p.parent for p in target.glob("*/metadata.yaml"))
+        bags = sorted(p.parent for p in target.glob("**/metadata.yaml"))
         print(f"wrote {target}: {len(bags)} bags, {size(target) / 1e6:.2f} MB")
     shutil.rmtree(work)
     return 0

@@ -20,12 +20,13 @@ SRC = ROOT / "ros2_ws" / "src"
 
 def tables() -> dict[Path, object]:
     """Every node's parameter file and the table it is written from."""
-    from lff_learner.config import LEARNER, TRIAL_MANAGER
+    from lff_learner.config import GRASP_POLICY, LEARNER, TRIAL_MANAGER
     from lff_sim_bridge.config import PARAMETERS as SIM
     from lff_teach.config import BAG_PLAYER, DEMONSTRATOR, SKELETON_DEMONSTRATOR, TEACH
 
     files = {("lff_learner", "learner"): LEARNER,
              ("lff_learner", "trial_manager"): TRIAL_MANAGER,
+             ("lff_learner", "grasp_policy"): GRASP_POLICY,
              ("lff_sim_bridge", "sim"): SIM,
              ("lff_teach", "teach"): TEACH, ("lff_teach", "demonstrator"): DEMONSTRATOR,
              ("lff_teach", "skeleton_demonstrator"): SKELETON_DEMONSTRATOR,

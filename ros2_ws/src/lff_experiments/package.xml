@@ -12,6 +12,8 @@
   <!-- exactly the lff packages the code imports (lff_learner: atomic_write); an experiment
        definition that imports lff_sim_bridge or lff_teach adds it here -->
   <exec_depend>lff_common</exec_depend>
+  <!-- grasp_irl's jobs: the IRL library -->
+  <exec_depend>lff_learner</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>

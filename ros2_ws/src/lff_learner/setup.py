@@ -25,6 +25,7 @@ setup(
             f"trial_manager = {PACKAGE}.nodes.trial_manager:main",
             f"label = {PACKAGE}.nodes.label:main",
             f"demo = {PACKAGE}.nodes.demo:main",
+            f"grasp_policy = {PACKAGE}.nodes.grasp_policy:main",
         ],
     },
 )

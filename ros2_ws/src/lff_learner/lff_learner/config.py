@@ -129,3 +129,24 @@ TRIAL_MANAGER = params.ParameterTable(interfaces.TRIAL_MANAGER_NODE, [
                   "away", unit="s", above=0.0),
 ])
 """The trial manager node (``ros2 run lff_learner trial_manager``)."""
+
+GRASP_POLICY = params.ParameterTable("grasp_policy", [
+    params.string("policy", "", "the learnt policy file (lff_learner.irl.agent.SavedPolicy, "
+                  "what the grasp_irl training or `make demo --method birlf` saves); required"),
+    params.string("object", "cuboid", "the grasp task's object", choices=("cuboid", "mug")),
+    params.integer("episodes", 5, "grasp episodes to run", minimum=1, maximum=1000),
+    params.string("sim_node", interfaces.SIM_NODE, "the sim bridge node's name",
+                  allow_empty=False),
+    params.string("state_topic", interfaces.JOINT_STATES, "the sim's sensor_msgs/JointState",
+                  allow_empty=False),
+    params.string("command_topic", interfaces.VELOCITY_COMMANDS,
+                  "std_msgs/Float64MultiArray joint velocities, the task's controlled joints",
+                  allow_empty=False),
+    params.string("outcome_topic", interfaces.TRIAL_OUTCOME, "the sim's lff_msgs/TrialOutcome",
+                  allow_empty=False),
+    params.double("rate", 100.0, "the sim's control rate (its `rate` parameter)", unit="Hz",
+                  above=0.0),
+    params.double("timeout", 10.0, "wall time for each wait (a state, a service)", unit="s",
+                  above=0.0),
+])
+"""The grasp policy executor (``ros2 run lff_learner grasp_policy``)."""

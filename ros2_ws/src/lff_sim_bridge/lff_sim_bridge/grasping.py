@@ -147,6 +147,7 @@ class EpisodeRecord:
     states : (T + 1, 9) [m], the state before each action and the last one
     actions : (T, 4) the actions, in [-1, 1]
     stamps : (T + 1,) [s] sim time of each state
+    positions : (T + 1, n) every reported joint's position at each state [rad, m]
     end : why the action phase ended: ``"closed"`` (the grasp closed), ``"steps"``
         (:data:`MAX_STEPS` actions), ``"judged"`` (the monitor's verdict came first)
     outcome : the task's verdict, None until judged (training rollouts skip the grasp check)
@@ -155,6 +156,7 @@ class EpisodeRecord:
     states: list = field(default_factory=list)
     actions: list = field(default_factory=list)
     stamps: list = field(default_factory=list)
+    positions: list = field(default_factory=list)
     end: str = ""
     outcome: Outcome | None = None
 
@@ -208,6 +210,7 @@ class GraspEpisode:
             state = grasp_state(kin, sample.position)
             record.states.append(state)
             record.stamps.append(sample.time)
+            record.positions.append(np.array(sample.position))
             try:
                 action = check_action(policy(state, k), f"action of step {k}")
             except ValueError:
@@ -229,6 +232,7 @@ class GraspEpisode:
             record.end = "steps"
         record.states.append(grasp_state(kin, sample.position))
         record.stamps.append(sample.time)
+        record.positions.append(np.array(sample.position))
         if validate:
             record.outcome = self.validate(sample)
         else:

@@ -30,4 +30,4 @@ TOPIC_TYPES = {
 
 #: DemoInfo.kind values: a person's kinesthetic or skeleton demonstration, or a robot trial of a
 #: learning session (trial bags carry a DemoInfo too, so a model can be rebuilt from bags alone).
-DEMO_KINDS = ("kinesthetic", "skeleton", "trial")
+DEMO_KINDS = ("kinesthetic", "skeleton", "trial", "teleoperated")

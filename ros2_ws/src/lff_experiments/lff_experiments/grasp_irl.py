@@ -1,0 +1,157 @@
+"""``grasp_irl``: [XLZ19]'s Table I (reward MSE) and Fig. 5 (AVD curves) on the simulated grasp::
+
+    experiments run grasp_irl                          # the default size (README: its wall time)
+    experiments run grasp_irl --option episodes=600 --seeds 3     # the paper's length
+
+One job per method, object, |D|:|F| ratio and seed: a training set of ``total``
+demonstrations at that ratio drawn from the object's shipped bags (``bags/grasp/<object>``,
+[XLZ19]'s 120: cuboid 87 successes / 33 failures, mug 76 / 44) by the job's seed, then
+:func:`lff_learner.irl.training.train` (the methods that use only D get D's part; every method
+is scored against all of the object's successful demonstrations). The table gives, per method
+(Table I's rows) and ratio x object, the final MSE of the relative reward difference [%]
+(mean over seeds), then the final AVD and how many final policies' grasps succeeded; the
+figure gives AVD against training episodes at 2:1 (Fig. 5), one panel per object.
+
+Options: ``methods``, ``objects``, ``ratios`` (e.g. ``1:1,2:1,4:1``), ``total`` (60: the
+largest |Psi| whose 1:1 split the cuboid's 33 failures allow), ``episodes``, ``eval_every``,
+``bc_weight`` and ``clone_steps`` (the policy learner's behaviour-cloning terms, additions of
+ours shared by every method; 0 and 0 is [XLZ19]'s plain DDPG), ``bags``.
+"""
+from __future__ import annotations
+
+from typing import Any, Iterator
+
+import numpy as np
+
+from .experiment import Experiment, ExperimentError, JobResult, Option, Reduction
+from .registry import register
+from .table import Table
+
+RATIOS = {"1:1": (1, 1), "2:1": (2, 1), "4:1": (4, 1)}
+LABELS = {"birlf_a": "BIRLF-A", "birlf": "BIRLF", "birl": "BIRL", "ssirl": "SSIRL",
+          "maxent": "MaxEntIRL", "gpirl": "GPIRL"}
+PAPER_MSE = {  # [XLZ19] Table I, % (cuboid, mug) at 1:1, 2:1, 4:1
+    "birlf_a": ((0.90, 3.95), (0.72, 2.44), (0.84, 2.53)),
+    "birlf": ((1.30, 5.88), (0.78, 3.12), (0.82, 3.93)),
+    "birl": ((8.00, 9.67), (7.15, 8.42), (7.20, 9.09)),
+    "ssirl": ((2.17, 5.98), (1.15, 5.19), (1.18, 5.26)),
+    "maxent": ((4.33, 6.10), (3.99, 5.77), (4.13, 6.04)),
+    "gpirl": ((4.81, 7.20), (3.65, 6.29), (3.79, 6.84)),
+}
+
+
+def run_job(params: dict, rng_seed: np.random.SeedSequence) -> dict:
+    """Train one method on one training set (module docstring); the training result."""
+    from dataclasses import replace
+
+    from lff_learner.irl.agent import AgentConfig
+    from lff_learner.irl.demos import load_grasp_demos, split_demos
+    from lff_learner.irl.training import TrainConfig, train
+
+    obj = params["object"]
+    demos = load_grasp_demos(f"{params['bags']}/{obj}", obj)
+    rng = np.random.default_rng(rng_seed)
+    successes, failures = split_demos(demos, params["total"], RATIOS[params["ratio"]], rng)
+    config = TrainConfig(episodes=params["episodes"], eval_every=params["eval_every"],
+                         clone_steps=params["clone_steps"],
+                         agent=replace(AgentConfig(), bc_weight=params["bc_weight"]))
+    result = train(params["method"], obj, successes, failures,
+                   [d for d in demos if d.success], config, int(rng.integers(2 ** 31)))
+    result.pop("config")
+    return result
+
+
+def _list(options: dict, name: str, allowed) -> list[str]:
+    values = [v.strip() for v in str(options[name]).split(",") if v.strip()]
+    bad = [v for v in values if v not in allowed]
+    if not values or bad:
+        raise ExperimentError(f"option {name!r} must list some of {', '.join(allowed)}; got "
+                              f"{options[name]!r}")
+    return values
+
+
+def make_jobs(options: dict[str, Any], seeds: list[int]) -> Iterator[tuple[str, dict]]:
+    """One job per method, object, ratio and seed: keys ``<method>-<object>-<d>to<f>-s<seed>``."""
+    methods = _list(options, "methods", LABELS)
+    objects = _list(options, "objects", ("cuboid", "mug"))
+    ratios = _list(options, "ratios", RATIOS)
+    for name in ("total", "episodes", "eval_every"):
+        if options[name] < 1:
+            raise ExperimentError(f"option {name!r} must be >= 1, got {options[name]}")
+    for method in methods:
+        for obj in objects:
+            for ratio in ratios:
+                for seed in seeds:
+                    yield (f"{method}-{obj}-{ratio.replace(':', 'to')}-s{seed}", {
+                        "method": method, "object": obj, "ratio": ratio, "seed": seed,
+                        "total": options["total"], "episodes": options["episodes"],
+                        "eval_every": options["eval_every"],
+                        "bc_weight": options["bc_weight"],
+                        "clone_steps": options["clone_steps"], "bags": options["bags"]})
+
+
+def reduce(results: list[JobResult], options: dict[str, Any]) -> Reduction:
+    """Table I (MSE, AVD, successes per cell) and Fig. 5 (AVD curves at 2:1)."""
+    from matplotlib.figure import Figure
+
+    cells: dict[tuple, list[dict]] = {}
+    for r in results:
+        p = r.job.params
+        cells.setdefault((p["method"], p["ratio"], p["object"]), []).append(r.result)
+    methods = list(dict.fromkeys(r.job.params["method"] for r in results))
+    ratios = list(dict.fromkeys(r.job.params["ratio"] for r in results))
+    objects = list(dict.fromkeys(r.job.params["object"] for r in results))
+    columns = ["method"]
+    for ratio in ratios:
+        for obj in objects:
+            columns += [f"{ratio} {obj} MSE %", f"{ratio} {obj} paper %",
+                        f"{ratio} {obj} AVD", f"{ratio} {obj} grasps"]
+    rows = []
+    for method in methods:
+        row: list = [LABELS[method]]
+        for ratio in ratios:
+            for obj in objects:
+                items = cells.get((method, ratio, obj), [])
+                finals = [i["final"] for i in items]
+                paper = PAPER_MSE[method][list(RATIOS).index(ratio)][("cuboid", "mug").index(obj)]
+                row += [float(np.mean([f["mse"] for f in finals])), paper,
+                        float(np.mean([f["avd"] for f in finals])),
+                        f"{sum(f['success'] for f in finals)}/{len(finals)}"]
+        rows.append(row)
+    figure = Figure(figsize=(10, 4), layout="constrained")
+    ratio = "2:1" if "2:1" in ratios else ratios[0]
+    for k, obj in enumerate(objects):
+        ax = figure.add_subplot(1, len(objects), k + 1)
+        for method in methods:
+            items = cells.get((method, ratio, obj), [])
+            if not items:
+                continue
+            episodes = [c["episode"] for c in items[0]["curve"]]
+            avd = np.mean([[c["avd"] for c in i["curve"]] for i in items], axis=0)
+            ax.plot(episodes, avd, marker="o", ms=3, label=LABELS[method])
+        ax.set_title(f"{obj}, |D|:|F| = {ratio}")
+        ax.set_xlabel("training episodes")
+        ax.set_ylabel("AVD (Eq. 15 returns)")
+        ax.axhline(0.0, color="0.4", lw=0.8)
+        ax.legend(fontsize="small")
+    return Reduction(Table(columns, rows, float_format=".3g"), figure)
+
+
+EXPERIMENT = register(Experiment(
+    name="grasp_irl",
+    description="[XLZ19] Table I and Fig. 5: BIRLF, BIRLF-A and the baselines on the "
+                "simulated Baxter grasp (reward MSE, AVD) over |D|:|F| ratios.",
+    job_function=run_job, make_jobs=make_jobs, reduce=reduce,
+    options={
+        "methods": Option(",".join(LABELS), "comma-separated methods (Table I's rows)"),
+        "objects": Option("cuboid,mug", "comma-separated objects"),
+        "ratios": Option("1:1,2:1,4:1", "comma-separated |D|:|F| ratios"),
+        "total": Option(60, "|Psi|, the training set's size at every ratio"),
+        "episodes": Option(40, "training episodes per job ([XLZ19]: 600)"),
+        "eval_every": Option(10, "episodes between two AVD points"),
+        "bc_weight": Option(2.5, "the actor's behaviour-cloning weight (ours; 0: plain DDPG)"),
+        "clone_steps": Option(500, "behaviour-cloning steps before training (ours; 0: none)"),
+        "bags": Option("bags/grasp", "directory of <object>/ bag directories"),
+    },
+    default_seeds=1,
+))

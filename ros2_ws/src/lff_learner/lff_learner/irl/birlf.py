@@ -1,0 +1,159 @@
+"""PolicyWalk over the reward weights omega: BIRLF (Eq. 6), BIRLF-A (Eq. 14) and BIRL (Eq. 4).
+
+[XLZ19] Algorithm 1, one MCMC step per training episode (math.md §9):
+
+1. propose omega~ = (omega + delta n) / |omega + delta n|, n ~ N(0, I) (omega stays a unit
+   vector, line 3);
+2. if some demonstrated pair (s_t, a_t) of D has omega~^T mu(s_t, pi(s_t)) < omega~^T
+   mu(s_t, a_t) (line 9: the policy is not optimal under omega~), run ``policy_iteration``
+   DDPG updates under omega~ from the current networks (line 10), recompute dU (line 11) and
+   accept omega~ with the new networks with probability min(1, P(omega~ | Psi) / P(omega |
+   Psi)) (line 12); a rejected move restores the networks;
+3. otherwise accept omega~ with that probability, the networks unchanged (line 14).
+
+The log posterior (a uniform prior on the sphere) is
+
+    BIRLF:    alpha sum_(s,a) [Q(s, a) - log mean_b exp Q(s, b)] + beta dU          (Eq. 6)
+    BIRLF-A:  the same with alpha = 1, + beta1 dU + beta2 |dU|                     (Eq. 14)
+    BIRL:     beta = 0, D alone                                                      (Eq. 4)
+
+with Q = omega^T mu, the sum over every pair of Psi = D u F (of D for BIRL), and b over the
+taken action and :attr:`alternatives` actions drawn uniformly in [-1, 1]^4 per pair, once:
+[XLZ19]'s 1/Z read as Ramachandran and Amir's per-state normaliser, without which the Q sum
+favours whatever makes every action's value large. BIRLF-A anneals beta2 linearly from beta2
+to beta1 in steps every ``anneal_every`` episodes. dU uses ``potential_pairs`` pairs of D and
+of F (fixed draws).
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from scipy.special import logsumexp
+
+from lff_learner.irl.context import TrainingContext
+from lff_learner.irl.halfspace import potential
+
+
+def _pairs(demos) -> tuple[np.ndarray, np.ndarray]:
+    return (np.concatenate([d.states[:-1] for d in demos]),
+            np.concatenate([d.actions for d in demos]))
+
+
+class PolicyWalk:
+    """BIRLF, BIRLF-A or BIRL (module docstring); ``omega`` the current weights.
+
+    Parameters
+    ----------
+    variant : ``"birlf"``, ``"birlf_a"`` or ``"birl"``
+    feature_dim : k, the agent's phi size
+    alpha, beta, beta1, beta2 : the likelihood's coefficients ([XLZ19] Sect. V-E's defaults)
+    anneal_every : [episodes] between BIRLF-A's beta2 steps
+    step : delta, the proposal's scale
+    policy_iteration : DDPG updates of line 10
+    alternatives : actions b per pair (the normaliser and the halfspace normals)
+    potential_pairs : pairs of D and of F in dU
+    """
+
+    reward_features = None
+
+    def __init__(self, variant: str, feature_dim: int, rng: np.random.Generator, *,
+                 alpha: float = 1.0, beta: float = 1e2, beta1: float = 1e2,
+                 beta2: float = 1e3, anneal_every: int = 50, step: float = 0.2,
+                 policy_iteration: int = 20, alternatives: int = 4,
+                 potential_pairs: int = 128) -> None:
+        if variant not in ("birlf", "birlf_a", "birl"):
+            raise ValueError(f"variant must be one of birlf, birlf_a, birl; got {variant!r}")
+        self.variant = variant
+        self.uses_failures = variant != "birl"
+        self.reward_dim = feature_dim
+        omega = rng.normal(size=feature_dim)
+        self.omega = omega / np.linalg.norm(omega)
+        self.alpha, self.beta, self.beta1, self.beta2 = alpha, beta, beta1, beta2
+        self.anneal_every, self.step_size = anneal_every, step
+        self.policy_iteration, self.n_alt, self.n_pot = policy_iteration, alternatives, \
+            potential_pairs
+        self.proposals = self.accepted = 0
+        self.seconds = 0.0
+        self._ready = False
+
+    def _prepare(self, ctx: TrainingContext) -> None:
+        rng = ctx.rng
+        demos = ctx.successes + (ctx.failures if self.uses_failures else [])
+        self._s, self._a = _pairs(demos)
+        self._b = rng.uniform(-1.0, 1.0, (len(self._s), self.n_alt, 4))
+        self._sd, self._ad = _pairs(ctx.successes)
+        if self.uses_failures:
+            def pick(demos):
+                s, a = _pairs(demos)
+                i = rng.choice(len(s), min(self.n_pot, len(s)), replace=False)
+                return s[i], a[i], rng.uniform(-1.0, 1.0, (len(i), self.n_alt, 4))
+            self._pot_d, self._pot_f = pick(ctx.successes), pick(ctx.failures)
+        self._ready = True
+
+    def beta2_at(self, episode: int, episodes: int) -> float:
+        """BIRLF-A's beta2 at ``episode`` of ``episodes``: beta2 down to beta1, linearly, in
+        steps every ``anneal_every`` episodes."""
+        steps = max((episodes - 1) // self.anneal_every, 1)
+        done = min(episode // self.anneal_every, steps)
+        return self.beta2 + (self.beta1 - self.beta2) * done / steps
+
+    # -- the posterior -------------------------------------------------------------------------
+
+    def _mu(self, agent) -> dict:
+        n, m = len(self._s), self.n_alt
+        mu_a = agent.mu(self._s, self._a).numpy()
+        mu_b = agent.mu(np.repeat(self._s, m, axis=0), self._b.reshape(-1, 4)).numpy()
+        out = {"a": mu_a, "b": mu_b.reshape(n, m, -1)}
+        if self.uses_failures:
+            out["dU"] = self._potential(agent)
+        return out
+
+    def _potential(self, agent) -> float:
+        sets = []
+        for s, a, b in (self._pot_d, self._pot_f):
+            m = b.shape[1]
+            sets.append((agent.mu(s, a).numpy(), agent.mu(s, agent.policy_actions(s)).numpy(),
+                         agent.mu(np.repeat(s, m, axis=0), b.reshape(-1, 4)).numpy()
+                         .reshape(len(s), m, -1)))
+        return potential(sets[0], sets[1])
+
+    def log_posterior(self, omega: np.ndarray, mu: dict, episode: int, episodes: int) -> float:
+        """The log posterior of the module docstring (up to a constant)."""
+        q_a = mu["a"] @ omega
+        q_all = np.concatenate([q_a[:, None], mu["b"] @ omega], axis=1)
+        boltzmann = float(np.sum(q_a - logsumexp(q_all, axis=1) + np.log(q_all.shape[1])))
+        if self.variant == "birl":
+            return self.alpha * boltzmann
+        if self.variant == "birlf":
+            return self.alpha * boltzmann + self.beta * mu["dU"]
+        return boltzmann + self.beta1 * mu["dU"] + self.beta2_at(episode, episodes) * abs(mu["dU"])
+
+    # -- one MCMC step -------------------------------------------------------------------------
+
+    def step(self, episode: int, ctx: TrainingContext) -> None:
+        """One PolicyWalk move (module docstring)."""
+        t0 = time.perf_counter()
+        if not self._ready:
+            self._prepare(ctx)
+        agent, rng = ctx.agent, ctx.rng
+        mu = self._mu(agent)
+        current = self.log_posterior(self.omega, mu, episode, ctx.episodes)
+        proposal = self.omega + self.step_size * rng.normal(size=self.omega.shape)
+        proposal /= np.linalg.norm(proposal)
+        q_pi = agent.mu(self._sd, agent.policy_actions(self._sd)).numpy() @ proposal
+        q_demo = agent.mu(self._sd, self._ad).numpy() @ proposal
+        self.proposals += 1
+        if np.any(q_pi < q_demo):
+            snapshot = agent.snapshot()
+            agent.update(proposal, ctx.buffer, self.policy_iteration)
+            new = self.log_posterior(proposal, self._mu(agent), episode, ctx.episodes)
+            if np.log(rng.uniform()) < new - current:
+                self.omega, self.accepted = proposal, self.accepted + 1
+            else:
+                agent.restore(snapshot)
+        else:
+            new = self.log_posterior(proposal, mu, episode, ctx.episodes)
+            if np.log(rng.uniform()) < new - current:
+                self.omega, self.accepted = proposal, self.accepted + 1
+        self.seconds += time.perf_counter() - t0

@@ -1,0 +1,37 @@
+"""[XLZ19] Sect. V-E's two metrics (math.md §9), on the ground-truth reward of Eq. 15.
+
+- AVD, the averaged value difference: the mean return of the successful human demonstrations
+  minus the return of the learnt policy's trajectory (returns: the undiscounted sum of r over
+  a trajectory's frames);
+- MSE of the relative reward difference: frame by frame, ``(r(s^D_t) - r(s^pi_t)) / span``
+  (span: the reward's range, 0.03), squared and averaged over the successful demonstrations
+  and their frames, the shorter of the two trajectories held at its last frame; in percent.
+"""
+from __future__ import annotations
+
+from typing import Callable, Sequence
+
+import numpy as np
+
+Reward = Callable[[np.ndarray], np.ndarray]
+
+
+def average_value_difference(reward: Reward, demonstrations: Sequence[np.ndarray],
+                             trajectory: np.ndarray) -> float:
+    """AVD of one policy trajectory (T + 1, 9) against the successful ``demonstrations``."""
+    demo_returns = [float(np.sum(reward(s))) for s in demonstrations]
+    return float(np.mean(demo_returns) - np.sum(reward(trajectory)))
+
+
+def relative_reward_mse(reward: Reward, demonstrations: Sequence[np.ndarray],
+                        trajectory: np.ndarray, span: float) -> float:
+    """The MSE of the module docstring [%]."""
+    agent = reward(trajectory)
+    errors = []
+    for states in demonstrations:
+        demo = reward(states)
+        n = max(len(demo), len(agent))
+        d = np.concatenate([demo, np.full(n - len(demo), demo[-1])])
+        a = np.concatenate([agent, np.full(n - len(agent), agent[-1])])
+        errors.append(np.mean(((d - a) / span) ** 2))
+    return float(100.0 * np.mean(errors))

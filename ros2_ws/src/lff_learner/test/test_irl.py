@@ -1,0 +1,178 @@
+"""The IRL of [XLZ19]: halfspace potential, Eq. 15's hulls, metrics, grasp bags, a short fit."""
+from __future__ import annotations
+
+import shutil
+
+import numpy as np
+import pytest
+
+from lff_common.bags import JointStates, read_bag, rewrite_demo_info, write_demo_bag
+from lff_learner.irl.birlf import PolicyWalk
+from lff_learner.irl.demos import GraspBagError, GraspDemo, load_grasp_demos, read_grasp_bag
+from lff_learner.irl.ground_truth import DEMO_REWARD, OTHER_REWARD, SUCCESS_REWARD, HullReward
+from lff_learner.irl.halfspace import normals, potential, set_similarity
+from lff_learner.irl.metrics import average_value_difference, relative_reward_mse
+from lff_learner.irl.training import TrainConfig, train
+from lff_teach.grasp_demos import record_grasp_demonstrations
+
+
+def _greedy_by_sorting(a, b):
+    score = (1.0 + a @ b.T) / 2.0
+    used_r, used_c, taken = set(), set(), []
+    for flat in np.argsort(-score, axis=None, kind="stable"):
+        i, j = divmod(int(flat), score.shape[1])
+        if i in used_r or j in used_c:
+            continue
+        used_r.add(i), used_c.add(j)
+        taken.append(score[i, j])
+    return float(np.mean(taken))
+
+
+@pytest.mark.parametrize("n, m", [(7, 7), (30, 12), (5, 40)])
+def test_set_similarity_is_the_greedy_best_pair_matching(n, m):
+    rng = np.random.default_rng(n * m)
+    a = rng.normal(size=(n, 5))
+    b = rng.normal(size=(m, 5))
+    a /= np.linalg.norm(a, axis=1, keepdims=True)
+    b /= np.linalg.norm(b, axis=1, keepdims=True)
+    assert set_similarity(a, b) == pytest.approx(_greedy_by_sorting(a, b), abs=1e-12)
+    assert set_similarity(a, a) == pytest.approx(1.0)
+    assert set_similarity(a, -a) < 0.5
+
+
+def test_potential_rewards_a_policy_that_acts_like_the_successes():
+    rng = np.random.default_rng(0)
+    k, n, m = 4, 20, 3
+    alt = rng.normal(size=(n, m, k))
+    good, bad = rng.normal(size=(n, k)) + 3.0, rng.normal(size=(n, k)) - 3.0
+    # a policy equal to D's actions and opposite to F's: dU near its maximum
+    du = potential((good, good, alt), (bad, good, alt))
+    assert du > 0.3
+    assert potential((bad, good, alt), (good, good, alt)) == pytest.approx(-du)
+    unit = normals(good, alt)
+    np.testing.assert_allclose(np.linalg.norm(unit, axis=1), 1.0)
+
+
+def test_birlf_a_anneals_beta2_to_beta1_in_steps_of_50_episodes():
+    walk = PolicyWalk("birlf_a", 4, np.random.default_rng(0), beta1=100.0, beta2=1000.0)
+    values = [walk.beta2_at(e, 600) for e in (0, 49, 50, 300, 550, 599)]
+    assert values[0] == values[1] == 1000.0
+    assert 100.0 < values[2] < 1000.0 and values[-1] == values[-2] == 100.0
+    assert np.linalg.norm(walk.omega) == pytest.approx(1.0)
+
+
+def test_eq15_hulls_and_the_metrics():
+    rng = np.random.default_rng(1)
+    # states varying in 2 of 9 dimensions, as the grasp states vary in a few
+    basis = np.linalg.qr(rng.normal(size=(9, 2)))[0].T
+    demos = []
+    for _ in range(6):
+        path = np.linspace([0.0, 0.0], [1.0, 1.0], 8) + rng.normal(0, 0.05, (8, 2))
+        path[-1] = [1.0, 1.0] + rng.normal(0, 0.05, 2)
+        demos.append(path @ basis)
+    reward = HullReward(demos)
+    inside_final = np.array([1.0, 1.0]) @ basis
+    inside_path = np.array([0.5, 0.5]) @ basis
+    off_plane = inside_path + 0.1 * np.linalg.svd(basis)[2][-1]
+    np.testing.assert_allclose(reward(np.array([inside_final, inside_path, off_plane])),
+                               [SUCCESS_REWARD, DEMO_REWARD, OTHER_REWARD])
+    own = demos[0]
+    assert relative_reward_mse(reward, [own], own, reward.span) == 0.0
+    far = np.full((3, 9), 5.0)
+    assert relative_reward_mse(reward, [own], far, reward.span) > 0.0
+    assert average_value_difference(reward, [own], own) == 0.0
+    assert average_value_difference(reward, [own], far) > 0.0
+
+
+@pytest.fixture(scope="module")
+def grasp_bags(tmp_path_factory):
+    out = tmp_path_factory.mktemp("bags") / "cuboid"
+    counts = record_grasp_demonstrations("cuboid", out, quotas=(4, 2), log=lambda line: None)
+    assert counts["successes"] == 4 and counts["failures"] == 2
+    return out
+
+
+def test_grasp_bags_read_back_with_labels_and_actions(grasp_bags):
+    demos = load_grasp_demos(grasp_bags, "cuboid")
+    assert sorted(d.success for d in demos) == [False, False, True, True, True, True]
+    for demo in demos:
+        assert demo.states.shape == (len(demo) + 1, 9)
+        assert np.all(np.abs(demo.actions) <= 1.0)
+
+
+def test_bad_grasp_bags_are_refused_by_name_and_left_alone(grasp_bags, tmp_path):
+    bags = sorted(p.parent for p in grasp_bags.glob("*/metadata.yaml"))
+    success = next(b for b in bags if read_grasp_bag(b, "cuboid").success)
+    failure = next(b for b in bags if not read_grasp_bag(b, "cuboid").success)
+    with pytest.raises(ValueError, match="object: the grasp scene has no object 'bottle'"):
+        read_grasp_bag(success, "bottle")
+    with pytest.raises(GraspBagError, match="labelled for task 'grasp_cuboid'.*not 'grasp_mug'"):
+        read_grasp_bag(success, "mug")
+    # truncated: the MCAP file cut in half
+    cut = tmp_path / "cut"
+    shutil.copytree(success, cut)
+    mcap = next(cut.glob("*.mcap"))
+    mcap.write_bytes(mcap.read_bytes()[: mcap.stat().st_size // 2])
+    with pytest.raises(GraspBagError, match="truncated or corrupt|no messages|cannot"):
+        read_grasp_bag(cut, "cuboid")
+    # mislabelled: a failure whose gripper ended shut or open, relabelled a success
+    wrong = tmp_path / "wrong"
+    shutil.copytree(failure, wrong)
+    info = read_bag(wrong).messages["/lff/demo_info"][-1][1]
+    demo = read_grasp_bag(failure, "cuboid")
+    from lff_common.bags import demo_info_data
+    from dataclasses import replace
+    rewrite_demo_info(wrong, replace(demo_info_data(info), success=True, failure_mode=""))
+    gap = demo.states[-1, 4] - demo.states[-1, 7]
+    if gap < 0.025 or gap > 0.095:  # ended shut on nothing or wide open
+        with pytest.raises(GraspBagError, match="mislabelled"):
+            read_grasp_bag(wrong, "cuboid")
+    # NaN action: refused naming the field; the directory loader lists every refused bag
+    nan_dir = tmp_path / "nan"
+    nan_dir.mkdir()
+    contents = read_bag(success)
+    states = read_grasp_bag(success, "cuboid")
+    from lff_common.bags import demo_info_data as to_data, joint_state_message
+    actions = contents.messages["/lff/grasp_action"]
+    stamp, first = actions[0]
+    bad = joint_state_message(list(first.name), [np.nan, 0.0, 0.0, 0.0],
+                              stamp=first.header.stamp.sec + first.header.stamp.nanosec * 1e-9)
+    js = contents.messages["/joint_states"]
+    write_demo_bag(nan_dir / "bad", JointStates(
+        names=list(js[0][1].name), stamps=[m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+                                           for _, m in js],
+        positions=[list(m.position) for _, m in js]),
+        to_data(contents.messages["/lff/demo_info"][-1][1]),
+        extra={"/lff/grasp_action": [(stamp, bad), *actions[1:]]})
+    shutil.copytree(success, nan_dir / "good")
+    with pytest.raises(GraspBagError, match=r"1 of 2 bags refused:\n.*bad: .*a_x = nan is not "
+                                            r"finite"):
+        load_grasp_demos(nan_dir, "cuboid")
+    assert read_grasp_bag(nan_dir / "good", "cuboid").success  # nothing lost
+    assert len(states) > 0
+
+
+def test_a_short_birlf_fit_runs_the_whole_loop(grasp_bags):
+    demos = load_grasp_demos(grasp_bags, "cuboid")
+    successes = [d for d in demos if d.success]
+    failures = [d for d in demos if not d.success]
+    result = train("birlf", "cuboid", successes[:3], failures[:2], successes,
+                   TrainConfig(episodes=3, eval_every=1, warmup=20, clone_steps=50, updates=5,
+                               policy_iteration=5), seed=0)
+    assert [c["episode"] for c in result["curve"]] == [1, 2, 3]
+    assert result["walk"]["proposals"] == 3
+    assert 0 <= result["walk"]["accepted"] <= 3
+    assert np.isfinite(result["final"]["mse"]) and np.isfinite(result["final"]["avd"])
+    assert result["train_sizes"] == [3, 2]
+    again = train("birlf", "cuboid", successes[:3], failures[:2], successes,
+                  TrainConfig(episodes=3, eval_every=1, warmup=20, clone_steps=50, updates=5,
+                              policy_iteration=5), seed=0)
+    assert again["curve"] == result["curve"]  # reproducible from its seed
+
+
+def test_grasp_demo_refuses_nan_and_out_of_range_actions():
+    states = np.zeros((3, 9))
+    with pytest.raises(ValueError, match="a_t = nan is not finite"):
+        GraspDemo(states, np.array([[0, 0, 0, 0.0], [0, 0, 0, np.nan]]), True, name="x")
+    with pytest.raises(ValueError, match=r"a_x = 1.5 is outside \[-1, 1\]"):
+        GraspDemo(states, np.array([[1.5, 0, 0, 0.0], [0, 0, 0, 0]]), True, name="x")
