@@ -27,7 +27,7 @@ the robots' ROS joint names, so a bag recorded here lines up with what a real dr
 
 The limits below are what the model files hold, read by `lff_sim_bridge.robot.load_robot`:
 the simulation clips commands to them, and the learner takes a model's limits from the same
-file, so no command it sends exceeds them. Units: rad, rad/s, N m. This page is generated from
+file, so no command it sends exceeds them. Units: rad, rad/s, N m (the grippers' finger joints: m, m/s, N). This page is generated from
 the model files (`python tools/robot_tables.py > docs/robots.md`).
 """
 

@@ -9,6 +9,13 @@ process it started is stopped when it ends, also on Ctrl-C (which cancels the se
     ros2 run lff_learner demo --task basket --method balanced --seed 3
     ros2 run lff_learner demo --labels human                   # you label each trial here
     ros2 run lff_learner demo --realtime                       # the sim at wall-clock rate
+    ros2 run lff_learner demo --task grasp --method birlf      # [XLZ19]: BIRLF's policy grasps
+
+``--task grasp --method birlf`` is another session: a short BIRLF fit in process on the shipped
+grasp bags (``bags/grasp/<object>``, ``--episodes`` training episodes, or ``--policy FILE``
+from an earlier fit), then the sim bridge (Baxter, ``grasp_<object>``, 100 Hz lockstep) and
+the ``grasp_policy`` node, which executes ``--max-trials`` grasps over DDS and prints one line
+per episode and the success count.
 """
 from __future__ import annotations
 
@@ -38,10 +45,16 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     ap = argparse.ArgumentParser(prog="make demo ARGS=... | ros2 run lff_learner demo",
                                  description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--task", default="flipup", choices=task_names(),
-                    help="task scene (default: flipup)")
-    ap.add_argument("--method", default="dmm", choices=METHODS,
-                    help="dmm (Donut Mixture Model), mean (GMR baseline) or balanced")
+    ap.add_argument("--task", default="flipup", choices=[*task_names(), "grasp"],
+                    help="task scene (default: flipup); grasp: the Baxter grasp of --object")
+    ap.add_argument("--method", default="dmm", choices=[*METHODS, "birlf"],
+                    help="dmm (Donut Mixture Model), mean (GMR baseline) or balanced; birlf "
+                    "with --task grasp")
+    ap.add_argument("--object", default="cuboid", choices=("cuboid", "mug"),
+                    help="--task grasp: the object (default: cuboid)")
+    ap.add_argument("--episodes", type=int, default=10,
+                    help="--method birlf: training episodes of the fit (default 10)")
+    ap.add_argument("--policy", help="--method birlf: a saved policy instead of a fit")
     ap.add_argument("--labels", default="auto", choices=LABEL_MODES,
                     help="auto: the sim's task monitor labels trials; human: you do, here")
     ap.add_argument("--reward", action="store_true",
@@ -59,6 +72,11 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
 
 def main(args: list[str] | None = None) -> None:
     opts = parse_args((sys.argv if args is None else args)[1:])
+    if (opts.task == "grasp") != (opts.method == "birlf"):
+        print("--task grasp goes with --method birlf (and birlf with grasp)", file=sys.stderr)
+        sys.exit(ExitCode.NOT_DONE)
+    if opts.method == "birlf":
+        sys.exit(grasp_demo(opts))
     session_dir = Path(opts.session_dir or
                        f"sessions/{opts.task}_{opts.method}_seed{opts.seed}_"
                        f"{datetime.now():%Y%m%d-%H%M%S}").resolve()
@@ -97,6 +115,63 @@ def main(args: list[str] | None = None) -> None:
             node.destroy_node()
             rclpy.try_shutdown()
     sys.exit(status)
+
+
+def grasp_demo(opts: argparse.Namespace) -> int:
+    """The ``--task grasp --method birlf`` session of the module docstring; its exit status."""
+    from lff_learner.irl.demos import GraspBagError, load_grasp_demos
+    from lff_learner.irl.training import TrainConfig, train
+
+    out = Path(opts.session_dir or f"sessions/grasp_{opts.object}_birlf_seed{opts.seed}_"
+               f"{datetime.now():%Y%m%d-%H%M%S}").resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    policy = Path(opts.policy).resolve() if opts.policy else out / "policy.pt"
+    print(f"lff demo: BIRLF grasp of the {opts.object} on the Baxter, seed {opts.seed} "
+          f"(ROS_DOMAIN_ID={os.environ.get('ROS_DOMAIN_ID', '0')}); {out}", flush=True)
+    if not opts.policy:
+        bags = Path(opts.demo_bags[0]) if opts.demo_bags else Path("bags/grasp") / opts.object
+        try:
+            demos = load_grasp_demos(bags, opts.object)
+        except (GraspBagError, ValueError) as exc:
+            print(f"cannot fit: {exc}", file=sys.stderr)
+            return ExitCode.NOT_DONE
+        successes = [d for d in demos if d.success]
+        failures = [d for d in demos if not d.success]
+        t0 = time.monotonic()
+        print(f"fitting BIRLF on {len(successes[:40])} successes and {len(failures[:20])} "
+              f"failures of {bags}, {opts.episodes} episodes ...", flush=True)
+        result = train("birlf", opts.object, successes[:40], failures[:20], successes,
+                       TrainConfig(episodes=opts.episodes, eval_every=max(opts.episodes // 5,
+                                                                          1)),
+                       seed=opts.seed, policy_path=str(policy),
+                       progress=lambda e, s: print(f"  episode {e:3d}: AVD {s['avd']:.3f}, "
+                                                   f"MSE {s['mse']:.2f} %", flush=True))
+        print(f"fitted in {time.monotonic() - t0:.0f} s; policy {policy}", flush=True)
+    with ProcessGroup(log_dir=out / "logs") as group:
+        try:
+            group.start("sim", ros2_run("lff_sim_bridge", "sim", {
+                "robot": "baxter", "task": f"grasp_{opts.object}", "rate": 100.0,
+                "lockstep_timeout": 2.0, "seed": opts.seed}))
+            runner = group.start("grasp_policy", ros2_run("lff_learner", "grasp_policy", {
+                "policy": str(policy), "object": opts.object, "episodes": opts.max_trials}))
+            shown = 0
+            while runner.running():
+                time.sleep(0.2)
+                shown = _show(runner.log_text(), shown)
+            _show(runner.log_text(), shown)
+            return runner.poll()
+        except KeyboardInterrupt:
+            print("\ninterrupted: stopping every node", flush=True)
+            return ExitCode.INTERRUPTED
+
+
+def _show(log: str, shown: int) -> int:
+    """Print the grasp_policy log's new episode lines; how many lines were looked at."""
+    lines = log.splitlines()
+    for line in lines[shown:]:
+        if "episode" in line or "grasps succeeded" in line or "cannot" in line:
+            print(line.split("]: ", 1)[-1], flush=True)
+    return len(lines)
 
 
 def run_session(opts: argparse.Namespace, sender: GoalSender, labeller: LabelClient | None,
