@@ -38,7 +38,8 @@ def test_failed_jobs_make_the_exit_status_non_zero(run_cli, small):
 
 def test_list_and_show(capsys):
     assert main(["list"]) == 0
-    assert capsys.readouterr().out.startswith("selfcheck ")
+    listed = [line.split()[0] for line in capsys.readouterr().out.splitlines() if line.strip()]
+    assert listed == ["grasp_irl", "selfcheck"]
     assert main(["show", "selfcheck", "--seeds", "2", "--seed", "4", "--option", "dims=3"]) == 0
     out = capsys.readouterr().out
     assert "dims = '3'  (default '2,3,5'" in out and "2 jobs" in out
@@ -46,7 +47,7 @@ def test_list_and_show(capsys):
 
 
 @pytest.mark.parametrize("argv, message", [
-    (["run", "nope"], "unknown experiment 'nope'; known experiments: selfcheck"),
+    (["run", "nope"], "unknown experiment 'nope'; known experiments: grasp_irl, selfcheck"),
     (["show", "nope"], "unknown experiment 'nope'"),
     (["run", "selfcheck", "--option", "smaples=3"],
      "experiment 'selfcheck' has no option 'smaples'; its options: dims, fail, samples, sleep"),
