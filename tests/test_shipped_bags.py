@@ -25,7 +25,7 @@ from lff_teach.synthetic_skeleton import N_ACTORS, N_REPETITIONS, sparse_throws
 BAGS = Path(__file__).resolve().parents[1] / "bags"
 WAM_TASKS = ("flipup", "basket")
 SKELETON_SEED = 0  # tools/make_bags.py
-MAX_SIZE = 8e6     # [bytes] "a few MB"
+MAX_SIZE = 16e6    # [bytes] a few MB, and the 240 grasp demonstrations (7.8 MB)
 FIT = dict(k_range=range(1, 5), n_init=2, random_state=3)
 
 
@@ -158,3 +158,14 @@ def test_the_learner_node_fits_from_the_shipped_bags(ros, launch, tmp_path):
         assert status.fitted and status.method == method
         assert list(status.joints) == [get_task(task_name).joint]
         assert list(status.merged_bags) == bags and status.n_components >= 1
+
+
+@pytest.mark.parametrize("obj, split", [("cuboid", (87, 33)), ("mug", (76, 44))])
+def test_the_grasp_demonstrations_have_the_papers_split(obj, split):
+    from lff_learner.irl.demos import load_grasp_demos
+
+    demos = load_grasp_demos(BAGS / "grasp" / obj, obj)
+    assert (sum(d.success for d in demos), sum(not d.success for d in demos)) == split
+    assert all(len(d) <= 100 for d in demos)
+    assert {d.failure_mode for d in demos if not d.success} <= {"collision", "tipped", "missed",
+                                                                  "slipped", "timeout"}

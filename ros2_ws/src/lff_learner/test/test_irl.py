@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import copy
 import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,7 +15,8 @@ from lff_learner.irl.ground_truth import DEMO_REWARD, OTHER_REWARD, SUCCESS_REWA
 from lff_learner.irl.halfspace import normals, potential, set_similarity
 from lff_learner.irl.metrics import average_value_difference, relative_reward_mse
 from lff_learner.irl.training import TrainConfig, train
-from lff_teach.grasp_demos import record_grasp_demonstrations
+
+SHIPPED = Path(__file__).resolve().parents[4] / "bags" / "grasp" / "cuboid"
 
 
 def _greedy_by_sorting(a, b):
@@ -86,9 +88,16 @@ def test_eq15_hulls_and_the_metrics():
 
 @pytest.fixture(scope="module")
 def grasp_bags(tmp_path_factory):
+    """Four successful and two failed shipped cuboid bags (tools/make_bags.py), copied."""
     out = tmp_path_factory.mktemp("bags") / "cuboid"
-    counts = record_grasp_demonstrations("cuboid", out, quotas=(4, 2), log=lambda line: None)
-    assert counts["successes"] == 4 and counts["failures"] == 2
+    out.mkdir()
+    labels = {True: [], False: []}
+    for bag in sorted(p.parent for p in SHIPPED.glob("*/metadata.yaml")):
+        label = read_bag(bag, topics=["/lff/demo_info"]).messages["/lff/demo_info"][-1][1].success
+        if len(labels[label]) < (4 if label else 2):
+            labels[label].append(bag)
+    for bag in labels[True] + labels[False]:
+        shutil.copytree(bag, out / bag.name)
     return out
 
 

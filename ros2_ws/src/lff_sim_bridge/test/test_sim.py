@@ -33,7 +33,8 @@ def test_gravity_compensated_robot_holds_its_home_pose_for_2_s(robot):
 def test_each_joint_tracks_a_half_radian_per_second_step(robot):
     # 0.5 rad/s on one joint at a time (towards the middle of its range) for 0.3 s, the others
     # commanded to hold. After a 0.1 s rise: velocity error and position lag against the
-    # integrated command stay small, and the held joints stay put.
+    # integrated command stay small, and the held joints stay put. A gripper finger (a slide
+    # joint, 40 mm of travel) gets a quarter of its 0.1 m/s limit instead.
     sim = Simulation(robot)
     limits = sim.robot
     for k, joint in enumerate(sim.controlled_joints):
@@ -41,7 +42,8 @@ def test_each_joint_tracks_a_half_radian_per_second_step(robot):
         i = limits.index(joint)
         sign = 1.0 if start[k] < 0.5 * (limits.lower[i] + limits.upper[i]) else -1.0
         command = np.zeros(len(sim.controlled_joints))
-        command[k] = 0.5 * sign
+        command[k] = sign * (0.25 * limits.velocity_limit[i] if joint in limits.prismatic
+                             else 0.5)
         positions, velocities, _ = _run(sim, command, int(0.3 * RATE))
         t = np.arange(1, len(positions) + 1) / RATE
         settled = t > 0.1
