@@ -19,6 +19,9 @@
     demonstrator: ""
     # kinesthetic input (sensor_msgs/JointState)
     state_topic: /joint_states
+    # kinesthetic: a teleoperator's actions (sensor_msgs/JointState, e.g. /lff/grasp_action)
+    # recorded beside the states under the same name; empty: none
+    action_topic: ""
     # skeleton input (lff_msgs/Skeleton)
     skeleton_topic: /skeleton
     # skeleton mode: each usable frame mapped to NAO joints

@@ -28,6 +28,9 @@ TEACH = params.ParameterTable(interfaces.TEACH_NODE, [
     params.string("demonstrator", "", "DemoInfo.demonstrator when StartDemo gives none"),
     params.string("state_topic", interfaces.JOINT_STATES,
                   "kinesthetic input (sensor_msgs/JointState)", allow_empty=False),
+    params.string("action_topic", "", "kinesthetic: a teleoperator's actions "
+                  "(sensor_msgs/JointState, e.g. /lff/grasp_action) recorded beside the states "
+                  "under the same name; empty: none"),
     params.string("skeleton_topic", interfaces.SKELETON, "skeleton input (lff_msgs/Skeleton)",
                   allow_empty=False),
     params.string("view_topic", "~/nao_joint_states",
@@ -138,3 +141,28 @@ BAG_PLAYER = params.ParameterTable("bag_player", [
                   minimum=0.0),
 ])
 """The bag player (``ros2 run lff_teach bag_player``, ``ros2 bag play``)."""
+
+GRASP_TELEOP = params.ParameterTable("grasp_teleop", [
+    params.string("object", "cuboid", "the grasp task's object", choices=("cuboid", "mug")),
+    params.integer("seed", 0, "the first demonstration's operator seed", minimum=0),
+    params.integer("count", 1, "demonstrations, one per seed from seed on", minimum=1,
+                   maximum=10000),
+    params.string("sim_node", interfaces.SIM_NODE, "the sim bridge node's name",
+                  allow_empty=False),
+    params.string("state_topic", interfaces.JOINT_STATES, "the sim's sensor_msgs/JointState",
+                  allow_empty=False),
+    params.string("command_topic", interfaces.VELOCITY_COMMANDS,
+                  "std_msgs/Float64MultiArray joint velocities to the sim", allow_empty=False),
+    params.string("outcome_topic", interfaces.TRIAL_OUTCOME, "the sim's lff_msgs/TrialOutcome",
+                  allow_empty=False),
+    params.string("teach_node", interfaces.TEACH_NODE, "teach node to record with (its "
+                  "state_topic ~/joint_states of this node, its action_topic /lff/grasp_action)",
+                  allow_empty=False),
+    params.double("rate", 100.0, "the sim's control rate (its `rate` parameter)", unit="Hz",
+                  above=0.0),
+    params.double("settle", 0.2, "wall time the teach node gets to write the last messages "
+                  "before the take is stopped", unit="s", above=0.0),
+    params.double("timeout", 10.0, "wall time for each wait (a state, a service)", unit="s",
+                  above=0.0),
+])
+"""The scripted grasp teleoperator (``ros2 run lff_teach grasp_teleop``)."""

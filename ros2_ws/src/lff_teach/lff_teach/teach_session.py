@@ -263,6 +263,16 @@ class TeachSession:
             take.received(now_ns)
             self._write(take, take.recorder.write, JOINT_STATES_TOPIC, now_ns, data)
 
+    def on_action(self, data: bytes, now_ns: int) -> None:
+        """A message of ``action_topic`` (raw CDR) received at ``now_ns``; recorded as is under
+        that name while a kinesthetic take is on (after its first state)."""
+        with self._lock:
+            take = self._take
+            if take is None or take.problem or take.first_ns is None:
+                return
+            take.received(now_ns)
+            self._write(take, take.recorder.write, self.config.action_topic, now_ns, data)
+
     def on_skeleton(self, data: bytes, now_ns: int) -> MappedFrame | None:
         """A /skeleton message (raw CDR) received at ``now_ns`` [ns]; skeleton mode.
 
@@ -390,6 +400,8 @@ class TeachSession:
             recorder.add_topic(SKELETON_TOPIC, SKELETON_TYPE)
             recorder.add_topic(MAPPED_JOINTS_TOPIC, JOINT_STATE_TYPE)
         recorder.add_topic(JOINT_STATES_TOPIC, JOINT_STATE_TYPE)
+        if self.config.mode == "kinesthetic" and self.config.action_topic:
+            recorder.add_topic(self.config.action_topic, JOINT_STATE_TYPE)
         recorder.add_topic(DEMO_INFO_TOPIC, DEMO_INFO_TYPE, qos=QOS_LATCHED)
 
     def _check_joints(self, take: _Take, data: bytes) -> bool:

@@ -65,6 +65,9 @@ class TeachNode(Node):
         if self.config.mode == "kinesthetic":
             self.create_subscription(JointState, state_topic, self._on_state, STATE_QOS,
                                      raw=True)
+            if c.action_topic:
+                self.create_subscription(JointState, c.action_topic, self._on_action,
+                                         STATE_QOS, raw=True)
             source = state_topic
         else:
             self._view = self.create_publisher(JointState, view_topic, VIEW_QOS)
@@ -121,6 +124,9 @@ class TeachNode(Node):
 
     def _on_state(self, data: bytes) -> None:
         self.session.on_joint_state(data, self.now_ns())
+
+    def _on_action(self, data: bytes) -> None:
+        self.session.on_action(data, self.now_ns())
 
     def _on_skeleton(self, data: bytes) -> None:
         mapped = self.session.on_skeleton(data, self.now_ns())
