@@ -25,7 +25,8 @@ domain of its own (``--domain``; the loopback settings of env.sh):
    33 failures, mug 76 / 44), by the scripted teleoperators in the in-process grasp sim
    (:func:`lff_teach.grasp_demos.record_grasp_demonstrations`, seeds from 0), labelled by the
    sim's grasp check; ``<out>/grasp/<object>/grasp_<object>_<seed>``. Written with
-   ``write_demo_bag``, not yet recorded through the teach node.
+   ``write_demo_bag`` (about 6 minutes for both objects); the teach node records the same
+   through ``lff_teach``'s grasp_teleop node (tests/test_grasp_teleop.py).
 3. NAO labels: each refined throw is executed by the NAO in the in-process Simulation
    (:func:`lff_teach.replay.replay`) and its bag relabelled with the verdict, failure mode and
    reward (``rewrite_demo_info``). ``<out>/nao_basket/actorNN_repR/``.
