@@ -88,15 +88,16 @@ def test_eq15_hulls_and_the_metrics():
 
 @pytest.fixture(scope="module")
 def grasp_bags(tmp_path_factory):
-    """Four successful and two failed shipped cuboid bags (tools/make_bags.py), copied."""
+    """Four successful shipped cuboid bags (tools/make_bags.py) and two failed ones, the first
+    of them missed (the gripper shut on nothing), copied."""
     out = tmp_path_factory.mktemp("bags") / "cuboid"
     out.mkdir()
-    labels = {True: [], False: []}
+    successes, missed, other = [], [], []
     for bag in sorted(p.parent for p in SHIPPED.glob("*/metadata.yaml")):
-        label = read_bag(bag, topics=["/lff/demo_info"]).messages["/lff/demo_info"][-1][1].success
-        if len(labels[label]) < (4 if label else 2):
-            labels[label].append(bag)
-    for bag in labels[True] + labels[False]:
+        info = read_bag(bag, topics=["/lff/demo_info"]).messages["/lff/demo_info"][-1][1]
+        kind = successes if info.success else missed if info.failure_mode == "missed" else other
+        kind.append(bag)
+    for bag in successes[:4] + missed[:1] + other[:1]:
         shutil.copytree(bag, out / bag.name)
     return out
 
@@ -112,7 +113,7 @@ def test_grasp_bags_read_back_with_labels_and_actions(grasp_bags):
 def test_bad_grasp_bags_are_refused_by_name_and_left_alone(grasp_bags, tmp_path):
     bags = sorted(p.parent for p in grasp_bags.glob("*/metadata.yaml"))
     success = next(b for b in bags if read_grasp_bag(b, "cuboid").success)
-    failure = next(b for b in bags if not read_grasp_bag(b, "cuboid").success)
+    failure = next(b for b in bags if read_grasp_bag(b, "cuboid").failure_mode == "missed")
     with pytest.raises(ValueError, match="object: the grasp scene has no object 'bottle'"):
         read_grasp_bag(success, "bottle")
     with pytest.raises(GraspBagError, match="labelled for task 'grasp_cuboid'.*not 'grasp_mug'"):
@@ -124,7 +125,7 @@ def test_bad_grasp_bags_are_refused_by_name_and_left_alone(grasp_bags, tmp_path)
     mcap.write_bytes(mcap.read_bytes()[: mcap.stat().st_size // 2])
     with pytest.raises(GraspBagError, match="truncated or corrupt|no messages|cannot"):
         read_grasp_bag(cut, "cuboid")
-    # mislabelled: a failure whose gripper ended shut or open, relabelled a success
+    # mislabelled: a missed grasp (the gripper shut on nothing) relabelled a success
     wrong = tmp_path / "wrong"
     shutil.copytree(failure, wrong)
     info = read_bag(wrong).messages["/lff/demo_info"][-1][1]
@@ -132,10 +133,9 @@ def test_bad_grasp_bags_are_refused_by_name_and_left_alone(grasp_bags, tmp_path)
     from lff_common.bags import demo_info_data
     from dataclasses import replace
     rewrite_demo_info(wrong, replace(demo_info_data(info), success=True, failure_mode=""))
-    gap = demo.states[-1, 4] - demo.states[-1, 7]
-    if gap < 0.025 or gap > 0.095:  # ended shut on nothing or wide open
-        with pytest.raises(GraspBagError, match="mislabelled"):
-            read_grasp_bag(wrong, "cuboid")
+    assert np.linalg.norm(demo.states[-1, 3:6] - demo.states[-1, 6:]) < 0.025  # shut
+    with pytest.raises(GraspBagError, match="shut on nothing: mislabelled"):
+        read_grasp_bag(wrong, "cuboid")
     # NaN action: refused naming the field; the directory loader lists every refused bag
     nan_dir = tmp_path / "nan"
     nan_dir.mkdir()
