@@ -28,7 +28,8 @@ from lff_teach.synthetic_skeleton import N_ACTORS, N_REPETITIONS, sparse_throws
 BAGS = Path(__file__).resolve().parents[1] / "bags"
 WAM_TASKS = ("flipup", "basket")
 SKELETON_SEED = 0  # tools/make_bags.py
-MAX_SIZE = 20e6    # [bytes] 13 people's 26 WAM takes (every joint at 500 Hz) and 34 throws
+MAX_SIZE = 30e6    # [bytes] 13 people's 26 WAM takes (every joint at 500 Hz), 34 throws, the
+                   # 15 peg-in-hole device takes and the 240 grasp demonstrations (7.8 MB)
 FIT = dict(k_range=range(1, 5), n_init=2, random_state=3)
 
 
@@ -191,3 +192,14 @@ def test_the_peg_in_hole_device_demonstrations_are_those_of_hdm20():
     for bag in infos:
         assert bag.info.kind == "device" and bag.info.robot == "ur5"
         assert len(bag.stamps) == 51 and np.allclose(np.diff(bag.stamps), 0.2)
+
+
+@pytest.mark.parametrize("obj, split", [("cuboid", (87, 33)), ("mug", (76, 44))])
+def test_the_grasp_demonstrations_have_the_papers_split(obj, split):
+    from lff_learner.irl.demos import load_grasp_demos
+
+    demos = load_grasp_demos(BAGS / "grasp" / obj, obj)
+    assert (sum(d.success for d in demos), sum(not d.success for d in demos)) == split
+    assert all(len(d) <= 100 for d in demos)
+    assert {d.failure_mode for d in demos if not d.success} <= {"collision", "tipped", "missed",
+                                                                  "slipped", "timeout"}

@@ -30,6 +30,12 @@ domain of its own (``--domain``; the loopback settings of env.sh):
    :data:`FIRST_SEED` on for each kind until :data:`PEG_DEMOS` of it are judged as intended
    (a success the monitor did not judge inserted, or an overshoot it did, is skipped and
    printed). ``<out>/peg_in_hole/<kind>_<n>/``.
+5. Grasp demonstrations (``grasp``): 120 per object, [XLZ19]'s split (cuboid 87 successes /
+   33 failures, mug 76 / 44), by the scripted teleoperators in the in-process grasp sim
+   (:func:`lff_teach.grasp_demos.record_grasp_demonstrations`, seeds from 0), labelled by the
+   sim's grasp check; ``<out>/grasp/<object>/grasp_<object>_<seed>``. Written with
+   ``write_demo_bag`` (about 6 minutes for both objects); the teach node records the same
+   through ``lff_teach``'s grasp_teleop node (tests/test_grasp_teleop.py).
 3. NAO labels: each refined throw is executed by the NAO in the in-process Simulation
    (:func:`lff_teach.replay.replay`) and its bag relabelled with the verdict, failure mode and
    reward (``rewrite_demo_info``). ``<out>/nao_basket/actorNN_repR/``.
@@ -55,6 +61,9 @@ if TYPE_CHECKING:
 
 ROOT = Path(__file__).resolve().parent.parent
 WAM_TASKS = ("flipup", "basket")
+GRASP_OBJECTS = ("cuboid", "mug")
+FIRST_SEED = 1
+"""Seed of the first try of every peg-in-hole demonstration kind."""
 SEED_TRIES = 10
 """Seeds tried per WAM demonstration before giving up."""
 RUN_TRIES = 3
@@ -73,8 +82,9 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--out", type=Path, default=ROOT / "bags",
                         help="where the bags go (default: %(default)s)")
-    parser.add_argument("--tasks", nargs="+", default=[*WAM_TASKS, "nao_basket", "peg_in_hole"],
-                        choices=[*WAM_TASKS, "nao_basket", "peg_in_hole"],
+    parser.add_argument("--tasks", nargs="+",
+                        default=[*WAM_TASKS, "nao_basket", "peg_in_hole", "grasp"],
+                        choices=[*WAM_TASKS, "nao_basket", "peg_in_hole", "grasp"],
                         help="what to make (default: all)")
     parser.add_argument("--force", action="store_true",
                         help="replace existing <out>/<task>/ directories")
@@ -283,6 +293,17 @@ def main(argv: list[str]) -> int:
             print("peg_in_hole: 15 teaching-device demonstrations (in process)", flush=True)
             for line in peg_demonstrations(work, staged / task):
                 print(f"  {line}", flush=True)
+            continue
+        if task == "grasp":
+            from lff_teach.grasp_demos import record_grasp_demonstrations
+
+            for obj in GRASP_OBJECTS:
+                print(f"grasp/{obj}: 120 teleoperated demonstrations", flush=True)
+                counts = record_grasp_demonstrations(obj, staged / task / obj,
+                                                     log=lambda line: None)
+                print(f"  {counts['successes']} successes, {counts['failures']} failures kept "
+                      f"of {counts['tried']} attempts (success rate "
+                      f"{counts['success_rate']:.0%})", flush=True)
             continue
         if task == "nao_basket":
             print("nao_basket: 36 synthetic throws at 30 fps (about 2.5 min)", flush=True)

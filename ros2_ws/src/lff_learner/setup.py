@@ -26,6 +26,7 @@ setup(
             f"label = {PACKAGE}.nodes.label:main",
             f"demo = {PACKAGE}.nodes.demo:main",
             f"pets = {PACKAGE}.nodes.pets:main",
+            f"grasp_policy = {PACKAGE}.nodes.grasp_policy:main",
         ],
     },
 )

@@ -39,8 +39,8 @@ def test_failed_jobs_make_the_exit_status_non_zero(run_cli, small):
 
 def test_list_and_show(capsys):
     assert main(["list"]) == 0
-    listed = capsys.readouterr().out
-    assert [line.split()[0] for line in listed.splitlines()] == registry.names()
+    listed = [line.split()[0] for line in capsys.readouterr().out.splitlines() if line.strip()]
+    assert listed == registry.names()
     assert "selfcheck" in registry.names()
     assert main(["show", "selfcheck", "--seeds", "2", "--seed", "4", "--option", "dims=3"]) == 0
     out = capsys.readouterr().out

@@ -1,14 +1,31 @@
-"""An arm's kinematics from its model file: forward kinematics, the Jacobian of a site, inverse
-kinematics, and the resolved-rate servo that turns a Cartesian velocity into joint velocities.
+"""A robot's kinematics from its model file and joint positions alone: site poses, Jacobians,
+inverse kinematics, and the resolved-rate laws that turn a Cartesian velocity into joint
+velocities within the model's limits.
 
-ROS-free. This is what a Cartesian controller sits on (MoveIt Servo's role on the real UR5 of
-[HDM20]): a controller that plans end-effector velocities maps them onto the joints here, from the
-measured joint positions, and sends the sim joint velocities as it would send a real robot's
-driver. The model is the robot's own file (``models/<robot>.xml``), never a task scene: what
-hangs off the flange (a compliant wrist) is the task's, not the arm's.
+ROS-free. A controller knows the robot's joint positions (its /joint_states), not the
+simulator's internals, so this module computes what it needs from the robot's own model file
+(``models/<robot>.xml``), as a real robot's driver would from its URDF, never from a task scene:
+what hangs off the flange (a compliant wrist) is the task's, not the arm's. This is what a
+Cartesian controller sits on (MoveIt Servo's role on a real UR5).
 
-Frames: the world frame of the robot's file (the base on the floor). Orientation errors use the
-rotation vector of ``R_target R^T`` (axis times angle, [rad]).
+- :class:`Kinematics`: forward kinematics and site Jacobians (MuJoCo's ``mj_kinematics`` and
+  ``mj_jacSite`` on a private copy of the model), mimic joints followed.
+- :class:`ArmKinematics`: one site of a serial arm: its pose and Jacobian at ``q``, and inverse
+  kinematics.
+- :class:`CartesianServo`: a site's linear velocity to joint velocities, orientation held, no
+  joint past its range within one control period (the peg-in-hole controllers').
+- :class:`ResolvedRate`: the same law with a null-space pull towards a nominal pose and joints
+  near a limit frozen and the rest solved again (the grasp controllers').
+
+Both laws (damped least squares)::
+
+    twist = [v; k_o * e_R],       e_R = the rotation vector of R* R^T (holds the orientation R*)
+    qdot  = J^T (J J^T + lambda^2 I)^-1 twist  (+ (I - J^+ J) k_n (q_n - q) in ResolvedRate)
+
+then ``qdot`` is scaled down as a whole (its direction kept) until every joint is within its
+velocity limit. Nothing they return exceeds a limit of the model.
+
+Frames: the world frame of the robot's file (the base on the floor).
 """
 from __future__ import annotations
 
@@ -37,8 +54,54 @@ def rotation_error(target: np.ndarray, current: np.ndarray) -> np.ndarray:
     return axis_angle
 
 
-class ArmKinematics:
-    """Forward kinematics and site Jacobians of a robot's arm, from its model file.
+class Kinematics:
+    """Forward kinematics and site Jacobians of one robot model.
+
+    Parameters
+    ----------
+    robot : a robot name or a loaded :class:`~lff_sim_bridge.robot.Robot`
+    """
+
+    def __init__(self, robot: str | Robot) -> None:
+        self.robot = robot if isinstance(robot, Robot) else load_robot(robot)
+        self._model = mujoco.MjModel.from_xml_path(str(self.robot.path))
+        self._data = mujoco.MjData(self._model)
+        ids = [self._model.joint(j).id for j in self.robot.joint_names]
+        self._qadr = self._model.jnt_qposadr[ids]
+        self._dadr = self._model.jnt_dofadr[ids]
+        self._followers = self.robot.indices(list(self.robot.mimic))
+        self._leaders = self.robot.indices(list(self.robot.mimic.values()))
+
+    def set_position(self, position: Sequence[float] | np.ndarray) -> None:
+        """Pose the model: every reported joint [rad or m], in ``robot.joint_names`` order."""
+        q = validation.float_array(position, "position", shape=(len(self.robot.joint_names),))
+        q = q.copy()
+        q[self._followers] = q[self._leaders]
+        self._data.qpos[self._qadr] = q
+        mujoco.mj_kinematics(self._model, self._data)
+        mujoco.mj_comPos(self._model, self._data)
+
+    def site_position(self, site: str) -> np.ndarray:
+        """The site's position in the world frame [m], shape (3,), at the last pose set."""
+        return self._data.site(site).xpos.copy()
+
+    def site_rotation(self, site: str) -> np.ndarray:
+        """The site's orientation (columns: its axes in the world frame), shape (3, 3)."""
+        return self._data.site(site).xmat.reshape(3, 3).copy()
+
+    def site_jacobian(self, site: str, joints: Sequence[str]) -> np.ndarray:
+        """d(site velocity)/d(joint velocity) at the last pose set, shape (6, len(joints)):
+        rows 0-2 linear [m/s per rad/s], rows 3-5 angular [rad/s per rad/s], world frame."""
+        jacp = np.zeros((3, self._model.nv))
+        jacr = np.zeros((3, self._model.nv))
+        mujoco.mj_jacSite(self._model, self._data, jacp, jacr, self._model.site(site).id)
+        columns = self._dadr[self.robot.indices(joints)]
+        return np.vstack([jacp[:, columns], jacr[:, columns]])
+
+
+class ArmKinematics(Kinematics):
+    """One site of a serial arm: its pose and Jacobian at given joint positions, and inverse
+    kinematics.
 
     Parameters
     ----------
@@ -52,44 +115,28 @@ class ArmKinematics:
     """
 
     def __init__(self, robot: str | Robot, site: str) -> None:
-        self.robot = robot if isinstance(robot, Robot) else load_robot(robot)
+        super().__init__(robot)
         if self.robot.mimic:
             raise ValueError(f"robot: {self.robot.name} has mimic joints; ArmKinematics "
                              "handles serial arms without them")
-        self._model = mujoco.MjModel.from_xml_path(str(self.robot.path))
-        self._data = mujoco.MjData(self._model)
-        self._site = mujoco.mj_name2id(self._model, mujoco.mjtObj.mjOBJ_SITE, site)
-        if self._site < 0:
+        if mujoco.mj_name2id(self._model, mujoco.mjtObj.mjOBJ_SITE, site) < 0:
             raise ValueError(f"site: {self.robot.name} has no site {site!r}")
         self.site = site
-        ids = [self._model.joint(j).id for j in self.robot.joint_names]
-        self._qadr = self._model.jnt_qposadr[ids]
-        self._dadr = self._model.jnt_dofadr[ids]
-        self._jp = np.zeros((3, self._model.nv))
-        self._jr = np.zeros((3, self._model.nv))
 
     @property
     def n_joints(self) -> int:
         """The arm's joints, the length of every joint vector here."""
         return len(self.robot.joint_names)
 
-    def _forward(self, q: Sequence[float] | np.ndarray) -> None:
-        q = validation.float_array(q, "q", shape=(self.n_joints,))
-        self._data.qpos[self._qadr] = q
-        mujoco.mj_kinematics(self._model, self._data)
-        mujoco.mj_comPos(self._model, self._data)
-
     def pose(self, q: Sequence[float] | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The site's position [m], shape (3,), and rotation matrix, shape (3, 3), at ``q``."""
-        self._forward(q)
-        return (self._data.site_xpos[self._site].copy(),
-                self._data.site_xmat[self._site].reshape(3, 3).copy())
+        self.set_position(q)
+        return self.site_position(self.site), self.site_rotation(self.site)
 
     def jacobian(self, q: Sequence[float] | np.ndarray) -> np.ndarray:
         """The site's Jacobian at ``q``, shape (6, n): linear [m/rad] over angular [1]."""
-        self._forward(q)
-        mujoco.mj_jacSite(self._model, self._data, self._jp, self._jr, self._site)
-        return np.vstack([self._jp[:, self._dadr], self._jr[:, self._dadr]])
+        self.set_position(q)
+        return self.site_jacobian(self.site, self.robot.joint_names)
 
     def inverse(self, position: Sequence[float] | np.ndarray, rotation: np.ndarray,
                 q0: Sequence[float] | np.ndarray, *, tol: float = 1e-9,
@@ -176,3 +223,86 @@ class CartesianServo:
                  ((q + qdot * self.period < robot.lower) & (qdot < 0))
         qdot[beyond] = 0.0
         return qdot
+
+
+class ResolvedRate:
+    """Joint velocities that move a site at a Cartesian velocity and hold its orientation.
+
+    Parameters
+    ----------
+    kinematics : the robot's :class:`Kinematics`
+    site : the site moved (e.g. ``"right_gripper"``)
+    joints : the joints used, in command order (e.g. one arm's 7)
+    orientation : the orientation held, (3, 3) (columns: the site's axes in the world frame)
+    nominal : (len(joints),) the pose the null space is pulled towards [rad]
+    damping : lambda of the damped least squares [m/s-ish], > 0
+    orientation_gain : k_o [1/s]
+    nullspace_gain : k_n [1/s]
+    limit_margin : a joint this close to a position limit [rad] is not driven further in
+    """
+
+    def __init__(self, kinematics: Kinematics, site: str, joints: Sequence[str],
+                 orientation: np.ndarray, nominal: Sequence[float], *, damping: float = 0.02,
+                 orientation_gain: float = 2.0, nullspace_gain: float = 0.5,
+                 limit_margin: float = 0.02) -> None:
+        robot = kinematics.robot
+        self.kinematics = kinematics
+        self.site = site
+        self.joints = tuple(joints)
+        self._index = robot.indices(self.joints)
+        self.orientation = validation.float_array(orientation, "orientation", shape=(3, 3))
+        self.nominal = robot.check_position(self.joints, nominal, field="nominal")
+        self.damping = validation.positive(damping, "damping")
+        self.orientation_gain = validation.positive(orientation_gain, "orientation_gain",
+                                                    allow_zero=True)
+        self.nullspace_gain = validation.positive(nullspace_gain, "nullspace_gain",
+                                                  allow_zero=True)
+        self.limit_margin = validation.positive(limit_margin, "limit_margin", allow_zero=True)
+        self._lower = robot.lower[self._index]
+        self._upper = robot.upper[self._index]
+        self._vmax = robot.velocity_limit[self._index]
+
+    def joint_velocity(self, position: Sequence[float] | np.ndarray,
+                       linear_velocity: Sequence[float] | np.ndarray) -> np.ndarray:
+        """Joint velocities [rad/s] for ``linear_velocity`` [m/s] (3,) of the site.
+
+        Parameters
+        ----------
+        position : every reported joint's position, ``robot.joint_names`` order
+        linear_velocity : the site's wanted velocity in the world frame [m/s], finite
+
+        Returns
+        -------
+        np.ndarray
+            (len(joints),) [rad/s], within the velocity limits, never driving a joint within
+            ``limit_margin`` of a position limit further towards it.
+        """
+        v = validation.float_array(linear_velocity, "linear_velocity", shape=(3,))
+        kin = self.kinematics
+        kin.set_position(position)
+        q = np.asarray(position, dtype=float)[self._index]
+        jac = kin.site_jacobian(self.site, self.joints)
+        twist = np.concatenate([v, self.orientation_gain * rotation_error(
+            self.orientation, kin.site_rotation(self.site))])
+        free = np.ones(len(self.joints), dtype=bool)
+        qdot = np.zeros(len(self.joints))
+        for _ in range(len(self.joints)):
+            qdot[:] = 0.0
+            qdot[free] = self._solve(jac[:, free], twist, q[free], free)
+            blocked = free & (((q <= self._lower + self.limit_margin) & (qdot < 0.0))
+                              | ((q >= self._upper - self.limit_margin) & (qdot > 0.0)))
+            if not blocked.any():
+                break
+            free &= ~blocked
+            if not free.any():
+                qdot[:] = 0.0
+                break
+        scale = np.max(np.abs(qdot) / self._vmax)
+        return qdot / scale if scale > 1.0 else qdot
+
+    def _solve(self, jac: np.ndarray, twist: np.ndarray, q: np.ndarray,
+               free: np.ndarray) -> np.ndarray:
+        lam2 = self.damping ** 2
+        pinv = jac.T @ np.linalg.solve(jac @ jac.T + lam2 * np.eye(6), np.eye(6))
+        null = np.eye(jac.shape[1]) - pinv @ jac
+        return pinv @ twist + null @ (self.nullspace_gain * (self.nominal[free] - q))

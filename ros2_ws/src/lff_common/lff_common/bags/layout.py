@@ -32,6 +32,7 @@ TOPIC_TYPES = {
 }
 
 #: DemoInfo.kind values: a person's kinesthetic or skeleton demonstration, a teaching device's
-#: tracked poses ("device", [HDM20]), or a robot trial of a learning session (trial bags carry a
-#: DemoInfo too, so a model can be rebuilt from bags alone).
-DEMO_KINDS = ("kinesthetic", "skeleton", "device", "trial")
+#: tracked poses ("device", [HDM20]), a teleoperator's actions ("teleoperated"), or a robot trial
+#: of a learning session (trial bags carry a DemoInfo too, so a model can be rebuilt from bags
+#: alone).
+DEMO_KINDS = ("kinesthetic", "skeleton", "device", "trial", "teleoperated")
