@@ -13,6 +13,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ModelStatus.msg"
   "msg/Skeleton.msg"
   "msg/TrialOutcome.msg"
+  "msg/TrialParameters.msg"
   "msg/TrialSummary.msg"
   "srv/FitModel.srv"
   "srv/LabelDemo.srv"

@@ -7,31 +7,39 @@ as recorded; /skeleton (lff_msgs/Skeleton) raw for skeleton demonstrations; one 
 /lff/demo_info (lff_msgs/DemoInfo) with the label; any other topic as recorded.
 
 Writing: :class:`BagRecorder` (incremental, for nodes; raw CDR bytes or type-store messages),
-:func:`write_demo_bag` (arrays in, a complete bag out), :func:`rewrite_demo_info`
-(relabel). Reading: :func:`read_bag` (every message, decoded) and :func:`read_demo_bag`
-(arrays and the label). Every failure is a :class:`BagError` reading ``"<path>: <reason>"``.
+:func:`write_demo_bag` (arrays in, a complete bag out), :func:`write_attempts_bag`
+(parameter-space attempts: a player's, or one robot trial's), :func:`rewrite_demo_info`
+(relabel). Reading: :func:`read_bag` (every message, decoded), :func:`read_demo_bag`
+(arrays and the label) and :func:`read_attempts_bag`. Every failure is a :class:`BagError` reading ``"<path>: <reason>"``.
 :mod:`~lff_common.bags.typestore` knows the message types (Jazzy's and lff_msgs'),
 :mod:`~lff_common.bags.info` summarises a bag like ``ros2 bag info``.
 """
+from lff_common.bags.attempts import (AttemptsBag, ParameterAttempt, read_attempts_bag,
+                                     write_attempts_bag)
 from lff_common.bags.errors import BagError
 from lff_common.bags.layout import (DEMO_INFO_TOPIC, DEMO_INFO_TYPE, DEMO_KINDS,
                                    FLOAT64_MULTI_ARRAY_TYPE, JOINT_STATE_TYPE,
                                    JOINT_STATES_TOPIC, SKELETON_TOPIC, SKELETON_TYPE,
-                                   TOPIC_TYPES, TRIAL_OUTCOME_TOPIC, TRIAL_OUTCOME_TYPE)
+                                   TOPIC_TYPES, TRIAL_OUTCOME_TOPIC, TRIAL_OUTCOME_TYPE,
+                                   TRIAL_PARAMETERS_TOPIC, TRIAL_PARAMETERS_TYPE)
 from lff_common.bags.messages import (demo_info_data, demo_info_message,
                                      float64_multi_array_message, header_message,
                                      header_stamp_ns,
                                      joint_state_message, seconds_to_ns, skeleton_frame,
                                      skeleton_message, time_message, time_seconds,
-                                     trial_outcome_data, trial_outcome_message)
+                                     trial_outcome_data, trial_outcome_message,
+                                     trial_parameters_data, trial_parameters_message)
 from lff_common.bags.reader import BagContents, DemoBag, read_bag, read_demo_bag
 from lff_common.bags.records import (DEFAULT_FRAME_ID, DemoInfoData, JointStates, SkeletonFrame,
-                                     TrialOutcomeData)
+                                     TrialOutcomeData, TrialParametersData)
 from lff_common.bags.recorder import (PARTIAL_SUFFIX, QOS_LATCHED, QOS_RELIABLE, QOS_SENSOR_DATA,
                                      BagRecorder, offered_qos, write_demo_bag)
 from lff_common.bags.relabel import label_bag, rewrite_demo_info
 
 __all__ = [
+    "AttemptsBag", "ParameterAttempt", "TRIAL_PARAMETERS_TOPIC", "TRIAL_PARAMETERS_TYPE",
+    "TrialParametersData", "read_attempts_bag", "trial_parameters_data",
+    "trial_parameters_message", "write_attempts_bag",
     "BagContents", "BagError", "BagRecorder", "DEFAULT_FRAME_ID", "DEMO_INFO_TOPIC", "DEMO_INFO_TYPE", "DEMO_KINDS",
     "DemoInfoData", "DemoBag", "FLOAT64_MULTI_ARRAY_TYPE", "JOINT_STATES_TOPIC",
     "JOINT_STATE_TYPE", "JointStates", "PARTIAL_SUFFIX", "QOS_LATCHED", "QOS_RELIABLE",

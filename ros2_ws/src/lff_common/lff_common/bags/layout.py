@@ -13,11 +13,13 @@ JOINT_STATES_TOPIC = interfaces.JOINT_STATES
 SKELETON_TOPIC = interfaces.SKELETON
 DEMO_INFO_TOPIC = interfaces.DEMO_INFO
 TRIAL_OUTCOME_TOPIC = interfaces.TRIAL_OUTCOME
+TRIAL_PARAMETERS_TOPIC = interfaces.TRIAL_PARAMETERS
 
 JOINT_STATE_TYPE = "sensor_msgs/msg/JointState"
 SKELETON_TYPE = "lff_msgs/msg/Skeleton"
 DEMO_INFO_TYPE = "lff_msgs/msg/DemoInfo"
 TRIAL_OUTCOME_TYPE = "lff_msgs/msg/TrialOutcome"
+TRIAL_PARAMETERS_TYPE = "lff_msgs/msg/TrialParameters"
 FLOAT64_MULTI_ARRAY_TYPE = "std_msgs/msg/Float64MultiArray"
 
 #: The type each well-known topic must have; a bag holding another type there is rejected.
@@ -26,8 +28,11 @@ TOPIC_TYPES = {
     SKELETON_TOPIC: SKELETON_TYPE,
     DEMO_INFO_TOPIC: DEMO_INFO_TYPE,
     TRIAL_OUTCOME_TOPIC: TRIAL_OUTCOME_TYPE,
+    TRIAL_PARAMETERS_TOPIC: TRIAL_PARAMETERS_TYPE,
 }
 
-#: DemoInfo.kind values: a person's kinesthetic or skeleton demonstration, or a robot trial of a
-#: learning session (trial bags carry a DemoInfo too, so a model can be rebuilt from bags alone).
-DEMO_KINDS = ("kinesthetic", "skeleton", "trial")
+#: DemoInfo.kind values: a person's kinesthetic or skeleton demonstration, a robot trial of a
+#: learning session (trial bags carry a DemoInfo too, so a model can be rebuilt from bags alone),
+#: or a player's parameter-space attempts (one /lff/trial_parameters and one /lff/trial_outcome
+#: message per attempt, no joint states: :mod:`lff_common.bags.attempts`).
+DEMO_KINDS = ("kinesthetic", "skeleton", "trial", "attempts")

@@ -13,8 +13,9 @@ import numpy as np
 
 from lff_common import validation
 from lff_common.bags.layout import (DEMO_INFO_TYPE, FLOAT64_MULTI_ARRAY_TYPE, JOINT_STATE_TYPE,
-                                   SKELETON_TYPE, TRIAL_OUTCOME_TYPE)
-from lff_common.bags.records import DEFAULT_FRAME_ID, DemoInfoData, SkeletonFrame, TrialOutcomeData
+                                   SKELETON_TYPE, TRIAL_OUTCOME_TYPE, TRIAL_PARAMETERS_TYPE)
+from lff_common.bags.records import (DEFAULT_FRAME_ID, DemoInfoData, SkeletonFrame,
+                                     TrialOutcomeData, TrialParametersData)
 from lff_common.bags.typestore import typestore
 
 NANOSECONDS = 1_000_000_000
@@ -133,6 +134,26 @@ def trial_outcome_data(message: Any) -> TrialOutcomeData:
         duration=time_seconds(message.duration), bag_path=message.bag_path,
         note=message.note, failure_mode=message.failure_mode,
         stamp=time_seconds(message.header.stamp))
+
+
+def trial_parameters_message(parameters: TrialParametersData) -> Any:
+    """lff_msgs/TrialParameters from :class:`TrialParametersData`."""
+    if not isinstance(parameters, TrialParametersData):
+        raise ValueError(f"parameters must be a TrialParametersData, got "
+                         f"{type(parameters).__name__}")
+    return _type(TRIAL_PARAMETERS_TYPE)(
+        header=header_message(parameters.stamp), trial_id=parameters.trial_id,
+        task=parameters.task, names=list(parameters.names),
+        values=np.array(parameters.values, dtype=np.float64), source=parameters.source,
+        proposals=parameters.proposals)
+
+
+def trial_parameters_data(message: Any) -> TrialParametersData:
+    """:class:`TrialParametersData` from a decoded lff_msgs/TrialParameters."""
+    return TrialParametersData(
+        trial_id=int(message.trial_id), task=message.task, names=tuple(message.names),
+        values=np.asarray(message.values, dtype=np.float64), source=message.source,
+        proposals=int(message.proposals), stamp=time_seconds(message.header.stamp))
 
 
 def skeleton_message(frame: SkeletonFrame) -> Any:

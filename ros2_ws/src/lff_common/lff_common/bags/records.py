@@ -1,5 +1,5 @@
-"""Plain-data views of what a bag holds: a demonstration's label, a trial's outcome, the
-joint-state stream as arrays and tracked skeleton frames. No ROS types here;
+"""Plain-data views of what a bag holds: a demonstration's label, a trial's outcome and
+parameters, the joint-state stream as arrays and tracked skeleton frames. No ROS types here;
 :mod:`lff_common.bags.messages` converts."""
 from __future__ import annotations
 
@@ -113,6 +113,42 @@ class TrialOutcomeData:
         validation.text(self.failure_mode, "failure_mode")
         if self.success and self.failure_mode:
             raise ValueError(f"failure_mode must be empty on success, got {self.failure_mode!r}")
+        object.__setattr__(self, "stamp", _stamp(self.stamp))
+
+
+@dataclass(frozen=True, eq=False)
+class TrialParametersData:
+    """The fields of lff_msgs/TrialParameters: the parameter vector of one parameter-space
+    trial or a player's attempt.
+
+    Parameters
+    ----------
+    trial_id : the 1-based trial (or attempt) it belongs to
+    task : the parameterised task, e.g. ``"golf_wavy"``
+    names : parameter names, distinct
+    values : theta, shape (P,), finite, in ``names`` order
+    source : who chose it (a player's id, or the learner's model)
+    proposals : rejection-sampling proposals drawn for it (0: not sampled)
+    stamp : when the trial started [s]
+    """
+
+    trial_id: int
+    task: str
+    names: tuple[str, ...]
+    values: np.ndarray
+    source: str = ""
+    proposals: int = 0
+    stamp: float = 0.0
+
+    def __post_init__(self) -> None:
+        validation.count(self.trial_id, "trial_id", minimum=1)
+        validation.text(self.task, "task", allow_empty=False)
+        object.__setattr__(self, "names", validation.names(self.names, "names"))
+        values = validation.float_array(self.values, "values", shape=(len(self.names),))
+        values.setflags(write=False)
+        object.__setattr__(self, "values", values)
+        validation.text(self.source, "source")
+        validation.count(self.proposals, "proposals")
         object.__setattr__(self, "stamp", _stamp(self.stamp))
 
 
