@@ -16,13 +16,17 @@ SOURCES = {
                "RethinkRobotics baxter_common, baxter_description"),
     "nao": ("Aldebaran NAO H25 V4, 25 DOF (RHipYawPitch mimics LHipYawPitch)",
             "ros-naoqi nao_robot, nao_description naoV40 URDF"),
+    "putter": ("a putter on two driven joints (aim, swing), the mini-golf striker",
+               "this project: no real robot; [GB12] Sect. 7 used a simulated arm, the study "
+               "needs only a strike of a given speed and direction (the lff_sim_bridge README, "
+               "\"Mini-golf\")"),
 }
 
 HEADER = """# The robot models
 
-The four robots are MJCF files in `ros2_ws/src/lff_sim_bridge/models/`, written for this project
+The robots are MJCF files in `ros2_ws/src/lff_sim_bridge/models/`, written for this project
 from the robots' published kinematics (the public ROS descriptions and manufacturers' manuals
-named below) with primitive geoms: no meshes, nothing downloaded at run time. Joint names are
+named below; the golf putter is the project's own) with primitive geoms: no meshes, nothing downloaded at run time. Joint names are
 the robots' ROS joint names, so a bag recorded here lines up with what a real driver publishes.
 
 The limits below are what the model files hold, read by `lff_sim_bridge.robot.load_robot`:

@@ -146,6 +146,8 @@ class SimBridge:
         self._stopping = False
         self._paused = False
         self._periods = -1  # the start-up reset advances it to 0
+        self.trial_start_ns = 0
+        """The stamp of the current trial's start state [ns]."""
         self._trial_id = 0
         self._trial_ended = False
         self._pending: Sequence[float] | None = None
@@ -273,7 +275,7 @@ class SimBridge:
             return f"{'paused' if paused else 'resumed'} at sim time {self._sim.time:.3f} s"
 
     def reset(self, task: str, seed: int | None, initial_position: Sequence[float],
-              trial_id: int) -> np.ndarray:
+              trial_id: int, parameters: Sequence[float] = ()) -> np.ndarray:
         """Start a new trial and publish its start state (lockstep: then wait for a command).
 
         Parameters
@@ -282,6 +284,7 @@ class SimBridge:
         seed : reseed the node's stream with this; None continues the stream
         initial_position : controlled joints' start positions [rad]; empty for the task's
         trial_id : stamped on the trial's :class:`TrialEnd`
+        parameters : a parameterised task's trial parameters theta; empty keeps the task's
 
         Returns
         -------
@@ -292,7 +295,12 @@ class SimBridge:
         ------
         ValueError
             Unknown task, a task of another robot, a wrong-length or out-of-range
-            ``initial_position`` (naming the field); the bridge is then unchanged.
+            ``initial_position`` or ``parameters``, or parameters for a task that takes none
+            (naming the field); the bridge is then unchanged.
+
+        Notes
+        -----
+        :attr:`trial_start_ns` is the stamp of the start state it publishes.
         """
         with self._cond:
             sim, stream = self._sim, self._rng
@@ -303,7 +311,8 @@ class SimBridge:
             if seed is not None:
                 stream = np.random.default_rng(seed)
             position = sim.reset(seed=stream, initial_position=(
-                initial_position if len(initial_position) else None))
+                initial_position if len(initial_position) else None),
+                parameters=parameters if len(parameters) else None)
             if sim is not self._sim:
                 self._sim = sim
                 if self._viewer is not None:
@@ -311,6 +320,7 @@ class SimBridge:
                     self._open_viewer()
             self._rng = stream
             self._periods += 1
+            self.trial_start_ns = self._stamp_ns()
             self._trial_id = trial_id
             self._trial_ended = False
             self._pending = None

@@ -11,7 +11,7 @@ from lff_sim_bridge.robot import ROBOT_NAMES
 
 MODES = ("lockstep", "realtime")
 """``lockstep``: one control period per command received; ``realtime``: wall-clock stepping."""
-DEFAULT_TASKS = {"wam": "flipup", "nao": "nao_basket"}
+DEFAULT_TASKS = {"wam": "flipup", "nao": "nao_basket", "putter": "golf_wavy"}
 """The task scene a robot starts in when the ``task`` parameter is empty (the others: none)."""
 NO_TASK = "none"
 """The ``task`` value for the robot alone on a floor."""

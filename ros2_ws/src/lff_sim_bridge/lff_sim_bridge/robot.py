@@ -24,7 +24,7 @@ import numpy as np
 
 from .assets import model_path
 
-ROBOT_NAMES = ("wam", "ur5", "baxter", "nao")
+ROBOT_NAMES = ("wam", "ur5", "baxter", "nao", "putter")
 HOME_KEY = "home"
 _IDENTITY_POLY = np.array([0.0, 1.0, 0.0, 0.0, 0.0])
 

@@ -36,6 +36,7 @@ from lff_common import validation
 
 from .assets import model_path
 from .robot import Robot, load_robot
+from .parameter_task import ParameterTask
 from .task import Outcome, Task, get_task
 
 MAX_REFERENCE_LEAD = 0.1
@@ -150,7 +151,8 @@ class Simulation:
         return float(self._data.time)
 
     def reset(self, seed: int | np.random.Generator | None = None,
-              initial_position: Sequence[float] | np.ndarray | None = None) -> np.ndarray:
+              initial_position: Sequence[float] | np.ndarray | None = None,
+              parameters: Sequence[float] | np.ndarray | None = None) -> np.ndarray:
         """Start a new trial: robot in its start pose, task objects re-placed, time 0.
 
         Parameters
@@ -159,6 +161,9 @@ class Simulation:
             successive resets of one Simulation draw different, reproducible trials
         initial_position : controlled joints' start positions [rad], in controlled_joints
             order; default: the task's initial position, else the home pose
+        parameters : a :class:`~lff_sim_bridge.parameter_task.ParameterTask`'s trial
+            parameters theta, in its space's order (the task places its objects and the robot
+            from them); None keeps the task's current ones
 
         Returns
         -------
@@ -168,18 +173,28 @@ class Simulation:
         Raises
         ------
         ValueError
-            Wrong length, non-finite or out-of-range ``initial_position`` (naming the joint).
+            Wrong length, non-finite or out-of-range ``initial_position`` (naming the joint) or
+            ``parameters`` (naming the parameter and its range), or parameters for a task that
+            takes none; nothing changes then.
 
         Notes
         -----
         Commands, guide torques and the outcome are cleared.
         """
         start = self._start.copy()
+        if parameters is not None:
+            if not isinstance(self.task, ParameterTask):
+                raise ValueError(f"parameters: the task "
+                                 f"{self.task.name if self.task else '(none)'} takes no "
+                                 "parameters; give none")
+            theta = self.task.space.check(parameters)
         if initial_position is not None:
             start[self._cmd_joint] = self.robot.check_position(
                 self.controlled_joints, initial_position, field="initial_position")
         if seed is not None:
             self._rng = np.random.default_rng(seed)
+        if parameters is not None:
+            self.task.set_parameters(theta)
         start[self._followers] = start[self._leaders]
         model, data = self._model, self._data
         mujoco.mj_resetData(model, data)

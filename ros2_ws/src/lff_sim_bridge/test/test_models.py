@@ -80,10 +80,18 @@ _NAO = [
     ("RHand", 0.0, 1.0, 8.33, 0.292),
 ]
 
-JOINTS = {"wam": _WAM, "ur5": _UR5, "baxter": _BAXTER, "nao": _NAO}
+# The putter is this project's own (no real robot): its values are those docs/robots.md lists
+# for it.
+_PUTTER = [
+    ("putter/aim_joint", -1.2, 1.2, 1.0, 10.0),
+    ("putter/swing_joint", -0.9, 0.9, 5.0, 20.0),
+]
+
+JOINTS = {"wam": _WAM, "ur5": _UR5, "baxter": _BAXTER, "nao": _NAO, "putter": _PUTTER}
 
 # Joints that follow another and have no servo of their own (follower -> leader).
-MIMIC = {"wam": {}, "ur5": {}, "baxter": {}, "nao": {"RHipYawPitch": "LHipYawPitch"}}
+MIMIC = {"wam": {}, "ur5": {}, "baxter": {}, "nao": {"RHipYawPitch": "LHipYawPitch"},
+         "putter": {}}
 
 _BAXTER_LINKS = ("upper_shoulder", "lower_shoulder", "upper_elbow", "lower_elbow",
                  "upper_forearm", "lower_forearm", "wrist", "hand")
@@ -108,6 +116,7 @@ MASSES = {
             **{f"{s}{link}": mass for s in "LR" for link, mass in zip(_NAO_LEG, _NAO_LEG_MASSES)},
             "l_ankle": 0.1618, "r_ankle": 0.1618,
             **{f"{s}{link}": mass for s in "LR" for link, mass in zip(_NAO_ARM, _NAO_ARM_MASSES)}},
+    "putter": {"putter/aim_link": 0.55, "putter/swing_link": 0.45},
 }
 
 # NAO's wrist link (0.1853 kg in robots.md) is split into the wrist body and the finger body of
@@ -136,10 +145,12 @@ def test_joint_names_and_count_are_the_ros_names(robot):
 
 
 def test_joint_counts_match_the_issue():
-    # wam 7, ur5 6, baxter 14 arm joints + head_pan, nao 26 reported joints with 25 DOF.
+    # wam 7, ur5 6, baxter 14 arm joints + head_pan, nao 26 reported joints with 25 DOF; the
+    # golf putter 2 (aim, swing).
     counts = {r: (len(load_robot(r).joint_names), len(load_robot(r).actuated_joints))
               for r in ROBOT_NAMES}
-    assert counts == {"wam": (7, 7), "ur5": (6, 6), "baxter": (15, 15), "nao": (26, 25)}
+    assert counts == {"wam": (7, 7), "ur5": (6, 6), "baxter": (15, 15), "nao": (26, 25),
+                      "putter": (2, 2)}
 
 
 @pytest.mark.parametrize("robot", ROBOT_NAMES)

@@ -138,7 +138,8 @@ class SimBridgeNode(Node):
         before = self._bridge.controlled_joints
         try:
             position = self._bridge.reset(request.task, request.seed or None,
-                                          request.initial_position, request.trial_id)
+                                          request.initial_position, request.trial_id,
+                                          request.parameters)
         except ValueError as err:
             response.ok = False
             response.message = f"not reset: {err}"
@@ -146,9 +147,13 @@ class SimBridgeNode(Node):
         joints = self._bridge.controlled_joints
         response.ok = True
         response.position = position.tolist()
+        response.stamp.sec, response.stamp.nanosec = divmod(self._bridge.trial_start_ns,
+                                                            NS_PER_S)
         response.message = (
             f"reset {self._bridge.task_name or 'the robot (no task)'} for trial "
             f"{request.trial_id}, seed {request.seed or 'continued'}"
+            + (f", parameters [{', '.join(f'{v:g}' for v in request.parameters)}]"
+               if len(request.parameters) else "")
             + (f"; controlled joints now {', '.join(joints)}" if joints != before else ""))
         return response
 
