@@ -11,6 +11,14 @@ Used by experiments and benchmarks, where thousands of trials must run fast::
     from lff_learner.inprocess import run_session
     result = run_session("flipup", "dmm", bags, seed=1, max_trials=30)
     print(result.message, [r.success for r in result.records])
+
+A parameter-space session (method ``multidonut``, [GB12] Sect. 6-7) runs the same runner with
+a :class:`~lff_learner.paramspace.learner.ParameterLearner` and a
+:class:`~lff_learner.paramspace.world.PlatformWorld`: one theta per trial on a golf task (its
+Simulation, the task's controller stepped in lockstep as over DDS) or the abstract platform::
+
+    result = run_session("golf_wavy", "multidonut", ["bags/golf_wavy/player_S"], seed=1,
+                         max_trials=50, model="last")
 """
 from __future__ import annotations
 
@@ -24,12 +32,16 @@ import numpy as np
 from lff_common.bags import (TRIAL_OUTCOME_TOPIC, DemoInfoData, JointStates, TrialOutcomeData,
                              trial_outcome_message, write_demo_bag)
 from lff_learner.config import LEARNER
+from lff_learner.paramspace.learner import PARAMETER_METHOD, ParameterLearner
+from lff_learner.paramspace.models import ModelOptions
+from lff_learner.paramspace.world import PlatformWorld
 from lff_learner.runner import (AutoLabeller, Labeller, MemoryStore, SessionError,
                                 SessionResult, SessionRunner, TrialLost, TrialStore,
                                 Unmergeable, Verdict)
 from lff_learner.server import ModelServer, ModelSummary
 from lff_learner.session import SessionDirectory, SessionSettings, TrialRecord
 from lff_learner.stream import StreamSummary
+from lff_sim_bridge.platforms import get_platform
 from lff_sim_bridge.sim import Simulation
 from lff_sim_bridge.task import get_task
 
@@ -167,29 +179,47 @@ def learner_config(**overrides: Any) -> Any:
 def run_session(task: str, method: str, demo_bags: Sequence[str], *, seed: int,
                 max_trials: int, reward_mode: bool = False, labeller: Labeller | None = None,
                 session_dir: str | Path | None = None, learner: dict | None = None,
+                model: str = "", model_options: ModelOptions | None = None,
                 log: Any = None) -> SessionResult:
     """One learning session in process.
 
     Parameters
     ----------
-    task, method, demo_bags, seed, max_trials, reward_mode : as a RunSession goal
+    task, method, demo_bags, seed, max_trials, reward_mode : as a RunSession goal; method
+        ``multidonut`` runs a parameter-space session on the platform ``task``
+        (:func:`lff_sim_bridge.platforms.get_platform`) from the players' bags ``demo_bags``
     labeller : default: the sim's verdict (:class:`~lff_learner.runner.AutoLabeller`)
     session_dir : keep trial bags there (and resume a session found there); None: in memory
     learner : overrides of the learner node's parameters (e.g. ``{"reg_covar": 0.1}``)
+    model, model_options : method ``multidonut``: the model (as a RunSession goal's ``model``)
+        and its settings (default: :class:`~lff_learner.paramspace.models.ModelOptions`'s)
     log : a logger (default: this module's :mod:`logging` logger)
+
+    Raises
+    ------
+    ValueError
+        method ``multidonut`` with an unknown model or platform (the message lists them)
     """
     log = log or _LOG
     settings = SessionSettings(task=task, method=method, demo_bags=tuple(demo_bags),
-                               seed=seed, reward_mode=reward_mode)
-    overrides = dict(learner or {})
+                               seed=seed, reward_mode=reward_mode, model=model)
     store: TrialStore = MemoryStore()
     if session_dir is not None:
         store = SessionDirectory(Path(session_dir))
+    labeller = labeller or AutoLabeller()
+    if method == PARAMETER_METHOD:
+        platform = get_platform(task)
+        parameter_learner = ParameterLearner(platform.space, model, log,
+                                             model_options or ModelOptions())
+        runner = SessionRunner(parameter_learner, PlatformWorld(platform, parameter_learner),
+                               labeller, log)
+        return runner.run(settings, store, max_trials)
+    overrides = dict(learner or {})
+    if session_dir is not None:
         overrides.setdefault("model_dir", str(store.model_dir))
     server = ModelServer(learner_config(**overrides), log)
     server.start_up()
     task_def = get_task(task)
     sim = Simulation(task_def.robot, task_def, seed=seed)
-    runner = SessionRunner(InProcessLearner(server), InProcessWorld(sim, server),
-                           labeller or AutoLabeller(), log)
+    runner = SessionRunner(InProcessLearner(server), InProcessWorld(sim, server), labeller, log)
     return runner.run(settings, store, max_trials)

@@ -2,14 +2,21 @@
 
 Fit the learner on the demonstrations, then per trial: run it in the world (reset, stream the
 learner's velocities, wait for the verdict), label it, keep it (its bag), merge it into the
-model, until the first success or the trial budget is spent. :class:`SessionRunner` holds that
+model, until the first success or the trial budget is spent. In parameter space ([GB12]
+Sect. 6) the same loop runs one theta per trial: the world takes the trial's theta from the
+learner (:class:`~lff_learner.paramspace.learner.ParameterLearner`) and runs the task's
+controller with it, the record carries theta, and the learner merges a failure by it. :class:`SessionRunner` holds that
 loop, the retries of a trial that was lost, resuming from a session directory, and the rule that
 decides between refitting and updating the learner. It talks to three small protocols:
 
 - :class:`Learner`: the model's state, a fit, an update (the learner node over DDS, or a
-  :class:`~lff_learner.server.ModelServer` in process);
+  :class:`~lff_learner.server.ModelServer` in process; in parameter space a
+  :class:`~lff_learner.paramspace.learner.ParameterLearner`);
 - :class:`World`: runs one trial and returns a :class:`TrialRun` that can be kept or discarded
-  (the sim bridge node and a recorder over DDS, or a :class:`~lff_sim_bridge.sim.Simulation`);
+  (the sim bridge node and a recorder over DDS, or a :class:`~lff_sim_bridge.sim.Simulation`;
+  in parameter space a world that draws the trial's theta from its learner:
+  :class:`~lff_learner.paramspace.world.PlatformWorld` in process,
+  :class:`~lff_learner.ros.parameter_world.DdsParameterWorld` over DDS);
 - :class:`Labeller`: the trial's label (the sim's verdict, or a person).
 
 The trial manager node and the in-process sessions (:mod:`lff_learner.inprocess`) are these
@@ -167,7 +174,8 @@ class SessionResult:
     ----------
     status : :class:`~lff_common.outcome.SessionStatus`
     records : every trial, resumed ones included, in order
-    exploration : each trial's mean exploration eps (NaN for resumed trials)
+    exploration : each trial's mean exploration eps (NaN for resumed trials and parameter-space
+        trials)
     message : one line for a person
     """
 
@@ -202,6 +210,10 @@ class SessionRunner:
         self.learner, self.world, self.labeller, self.log = learner, world, labeller, log
         self.cancelled, self.on_trial, self.plot = cancelled, on_trial, plot
         self._unmergeable: set[str] = set()
+        # The failed trials to merge, kept incrementally (see _to_merge).
+        self._failed: list[TrialRecord] = []
+        self._failed_sources: list[str] = []
+        self._seen: tuple[int, TrialRecord | None] = (0, None)
 
     def run(self, settings: SessionSettings, store: TrialStore, max_trials: int
             ) -> SessionResult:
@@ -250,7 +262,8 @@ class SessionRunner:
               records: list[TrialRecord], exploration: list[float]) -> None:
         trial_id = len(records) + 1
         losses = 0
-        while not any(r.success for r in records) and trial_id <= max_trials:
+        succeeded = any(r.success for r in records)
+        while not succeeded and trial_id <= max_trials:
             if self.cancelled():
                 return
             try:
@@ -269,10 +282,11 @@ class SessionRunner:
                 continue
             losses = 0
             records.append(record)
+            succeeded = record.success
             exploration.append(summary.mean_exploration)
             self.on_trial(record, summary)
             trial_id += 1
-        if not any(r.success for r in records) and records and not self.cancelled():
+        if not succeeded and records and not self.cancelled():
             try:
                 self.sync_learner(settings, records)  # the last failure is merged too
             except TrialLost as exc:
@@ -304,11 +318,15 @@ class SessionRunner:
                                    bag_path="" if bag is None else str(bag), note=label.note,
                                    failure_mode=failure_mode, stamp=verdict.stamp)
         record = run.keep(info, outcome)
+        exploration = run.summary.mean_exploration
+        how = ", ".join(
+            ([f"parameters [{', '.join(f'{v:.4g}' for v in record.parameters)}]"]
+             if record.parameters else [])
+            + ([f"exploration {exploration:.3f}"] if math.isfinite(exploration) else []))
         self.log.info(f"trial {trial_id}: {'SUCCESS' if record.success else 'failure'}"
                       f"{' (' + failure_mode + ')' if failure_mode else ''}, reward "
-                      f"{record.reward:.3f}, exploration {run.summary.mean_exploration:.3f}, "
-                      f"{record.duration:.2f} s; stream stopped: {run.stop_reason}"
-                      f"{'; bag ' + record.bag_path if record.bag_path else ''}")
+                      f"{record.reward:.3f}, {how}, {record.duration:.2f} s; stream stopped: "
+                      f"{run.stop_reason}{'; bag ' + record.bag_path if record.bag_path else ''}")
         return record, run.summary
 
     # -- the learner's model -------------------------------------------------------------------
@@ -318,8 +336,8 @@ class SessionRunner:
         updates from its current model when that holds a prefix of it, else by a fit and the
         updates (a learner restarted on its checkpoints resumes; one that lost them, or holds
         another session's model, is rebuilt)."""
-        failed = [r for r in records if not r.success and r.source not in self._unmergeable]
-        wanted = list(settings.demo_bags) + [r.source for r in failed]
+        failed, sources = self._to_merge(records)
+        wanted = [*settings.demo_bags, *sources]
         status = self.learner.status()
         have = list(status.sources) if status is not None and status.fitted else []
         n_demos = len(settings.demo_bags)
@@ -335,7 +353,22 @@ class SessionRunner:
                 status = self.learner.update(record, reward)
             except Unmergeable as exc:
                 self._unmergeable.add(record.source)
+                self._seen = (0, None)  # the list to merge changed
                 self.log.warning(f"trial {record.trial_id} is not merged: {exc}")
                 continue
             self.log.info(status.message)
+
+    def _to_merge(self, records: Sequence[TrialRecord]) -> tuple[list[TrialRecord], list[str]]:
+        """The completed failed trials to merge, in order, and their sources. Kept from call to
+        call and extended by the records added since, so that a session of thousands of trials
+        (parameter space, [GB12] Table 2) looks at each record once, not once per trial."""
+        seen, last = self._seen
+        if seen > len(records) or (seen and records[seen - 1] is not last):
+            self._failed, self._failed_sources, seen = [], [], 0
+        for record in records[seen:]:
+            if not record.success and record.source not in self._unmergeable:
+                self._failed.append(record)
+                self._failed_sources.append(record.source)
+        self._seen = (len(records), records[-1] if records else None)
+        return self._failed, self._failed_sources
 

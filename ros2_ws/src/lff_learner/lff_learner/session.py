@@ -8,10 +8,12 @@ A session directory holds::
     model/                the learner's checkpoints (its model_dir)
     trial_0001/ ...       one rosbag2 bag per completed trial, with /joint_states, the velocity
                           commands, /lff/demo_info (kind "trial": label, failure mode, reward) and
-                          /lff/trial_outcome (how it ended, who labelled it, the grade)
+                          /lff/trial_outcome (how it ended, who labelled it, the grade); a
+                          parameter-space trial's also /lff/trial_parameters (its theta)
     trial_0004.partial/   a trial in progress (BagRecorder's temporary name); a restart discards
                           it and runs that trial again
-    session.png           the demonstrations and trials in state-velocity space
+    session.png           the demonstrations and trials in state-velocity space (parameter
+                          space: the person's attempts and the trials' parameters)
 
 Trials are numbered from 1 without gaps; a trial's bag is complete (renamed from .partial) only
 once it holds its outcome and label, so the directory alone says which trials are done.
@@ -28,8 +30,9 @@ from pathlib import Path
 
 import numpy as np
 
-from lff_common.bags import (DEMO_INFO_TOPIC, PARTIAL_SUFFIX, TRIAL_OUTCOME_TOPIC, BagError,
-                            demo_info_data, read_bag, trial_outcome_data)
+from lff_common.bags import (DEMO_INFO_TOPIC, PARTIAL_SUFFIX, TRIAL_OUTCOME_TOPIC,
+                            TRIAL_PARAMETERS_TOPIC, BagError, demo_info_data, read_bag,
+                            trial_outcome_data, trial_parameters_data)
 
 from lff_common.atomic import atomic_write, remove_stale_temporaries
 
@@ -71,7 +74,11 @@ def trial_seed(seed: int, purpose: str, n_updates: int, trials_on_model: int = 0
 
 @dataclass(frozen=True)
 class SessionSettings:
-    """What a session is; a restart on its directory must ask for the same."""
+    """What a session is; a restart on its directory must ask for the same.
+
+    ``model`` is the MultiDonut model of a parameter-space session (method ``multidonut``), ""
+    for the velocity methods; its ``demo_bags`` are then players' bags of attempts.
+    """
 
     task: str
     method: str
@@ -79,6 +86,7 @@ class SessionSettings:
     seed: int
     label_mode: str = "auto"
     reward_mode: bool = False
+    model: str = ""
 
     def __post_init__(self) -> None:
         if self.label_mode not in LABEL_MODES:
@@ -98,6 +106,7 @@ class TrialRecord:
     success, failure_mode, reward, grade, label_source, duration, note : its label and outcome
     trajectory : the model joints' (T, D) positions [rad] and (T,) stamps [s] of a trial kept
         in memory (an in-process session without a directory); None when it is in its bag
+    parameters : a parameter-space trial's theta (its /lff/trial_parameters); () otherwise
     """
 
     trial_id: int
@@ -111,6 +120,7 @@ class TrialRecord:
     note: str
     trajectory: tuple[np.ndarray, np.ndarray] | None = field(default=None, compare=False,
                                                              repr=False)
+    parameters: tuple[float, ...] = ()
 
     @property
     def weight(self) -> float:
@@ -215,14 +225,19 @@ def read_trial(bag: str | PathLike[str]) -> TrialRecord:
     Raises
     ------
     BagError
-        unreadable bag, or no /lff/demo_info or /lff/trial_outcome message
+        unreadable bag, or no /lff/demo_info or /lff/trial_outcome message (a parameter-space
+        trial's /lff/trial_parameters is read when there)
     """
-    contents = read_bag(bag, topics=[DEMO_INFO_TOPIC, TRIAL_OUTCOME_TOPIC])
+    contents = read_bag(bag, topics=[DEMO_INFO_TOPIC, TRIAL_OUTCOME_TOPIC,
+                                     TRIAL_PARAMETERS_TOPIC])
     info = demo_info_data(contents.on(DEMO_INFO_TOPIC)[-1][1])
     outcome = trial_outcome_data(contents.on(TRIAL_OUTCOME_TOPIC)[-1][1])
+    parameters = contents.messages.get(TRIAL_PARAMETERS_TOPIC) or []
     if not info.labelled:
         raise BagError(Path(bag), "the trial has no label")
     return TrialRecord(trial_id=outcome.trial_id, bag_path=str(bag), success=info.success,
                        failure_mode=info.failure_mode, reward=info.reward, grade=outcome.grade,
                        label_source=outcome.label_source, duration=outcome.duration,
-                       note=outcome.note)
+                       note=outcome.note, parameters=tuple(
+                           trial_parameters_data(parameters[-1][1]).values.tolist())
+                       if parameters else ())
