@@ -8,12 +8,24 @@
     task: flipup
     # robot of the task, stored in trial bags; empty: the sim's report
     robot: ""
-    # demonstration bags; empty: every bag under <bags_dir>/<task>/
+    # demonstration bags (method multidonut: players' bags of attempts); empty: every bag under
+    # <bags_dir>/<task>/ (multidonut: the player's)
     demo_bags: []
     # where the shipped demonstrations are; empty: $LFF_ROOT/bags
     bags_dir: ""
-    # learner method (one of: dmm, mean, balanced)
+    # learner method: a velocity policy of the learner node (dmm, mean, balanced) or multidonut
+    # (parameter space, one theta per trial, drawn here; the task must be a parameter-space task)
+    # (one of: dmm, mean, balanced, multidonut)
     method: dmm
+    # method multidonut: the MultiDonut model of [GB12] Sect. 7 (one of: positive, fixed,
+    # incremental, growing, weighted_linear, weighted_exponential, last, variable)
+    model: last
+    # method multidonut without demo_bags: the shipped player whose attempts seed the model
+    # (<bags_dir>/<task>/player_<player>)
+    player: S
+    # method multidonut: the sim's control rate, the period of the task controller's commands (the
+    # sim bridge's rate) [Hz]
+    control_rate: 500.0
     # trial budget of a session
     max_trials: 20
     # auto (the sim's task monitor) or human (~/label_trial) (one of: auto, human)

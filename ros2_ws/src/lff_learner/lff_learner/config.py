@@ -12,6 +12,7 @@ from lff_common import interfaces, params
 from lff_learner.dmm import EXPLORATION_NORMS
 from lff_learner.envelope import MARGIN_FRACTION
 from lff_learner.model import METHODS
+from lff_learner.paramspace.models import MODEL_NAMES, PARAMETER_METHOD
 from lff_learner.policy import FIRST_STEPS, MULTIWAY, OPTIMIZERS
 from lff_learner.session import LABEL_MODES
 
@@ -20,6 +21,9 @@ K_LIMIT = 20
 seconds between trials."""
 RESTARTS_LIMIT = 20
 """The most K-means/EM restarts per K, for the same reason."""
+SESSION_METHODS = (*METHODS, PARAMETER_METHOD)
+"""What a session may run: a velocity policy of the learner node, or the parameter-space
+MultiDonut ([GB12] Sect. 6-7), which the trial manager draws from itself."""
 
 
 def _k_range(config: Any) -> None:
@@ -98,10 +102,22 @@ TRIAL_MANAGER = params.ParameterTable(interfaces.TRIAL_MANAGER_NODE, [
                   "task name)", allow_empty=False),
     params.string("robot", "", "robot of the task, stored in trial bags; empty: the sim's "
                   "report"),
-    params.strings("demo_bags", "demonstration bags; empty: every bag under "
-                   "<bags_dir>/<task>/"),
+    params.strings("demo_bags", "demonstration bags (method multidonut: players' bags of "
+                   "attempts); empty: every bag under <bags_dir>/<task>/ (multidonut: the "
+                   "player's)"),
     params.string("bags_dir", "", "where the shipped demonstrations are; empty: $LFF_ROOT/bags"),
-    params.string("method", "dmm", "learner method", choices=METHODS),
+    params.string("method", "dmm", "learner method: a velocity policy of the learner node "
+                  f"({', '.join(METHODS)}) or {PARAMETER_METHOD} (parameter space, one theta per "
+                  "trial, drawn here; the task must be a parameter-space task)",
+                  choices=SESSION_METHODS),
+    params.string("model", "last", f"method {PARAMETER_METHOD}: the MultiDonut model of [GB12] "
+                  "Sect. 7", choices=MODEL_NAMES),
+    params.string("player", "S", f"method {PARAMETER_METHOD} without demo_bags: the shipped "
+                  "player whose attempts seed the model (<bags_dir>/<task>/player_<player>)",
+                  allow_empty=False),
+    params.double("control_rate", 500.0, f"method {PARAMETER_METHOD}: the sim's control rate, "
+                  "the period of the task controller's commands (the sim bridge's rate)",
+                  unit="Hz", above=0.0),
     params.integer("max_trials", 20, "trial budget of a session", minimum=1),
     params.string("label_mode", "auto", "auto (the sim's task monitor) or human "
                   "(~/label_trial)", choices=LABEL_MODES),

@@ -9,6 +9,12 @@ process it started is stopped when it ends, also on Ctrl-C (which cancels the se
     ros2 run lff_learner demo --task basket --method balanced --seed 3
     ros2 run lff_learner demo --labels human                   # you label each trial here
     ros2 run lff_learner demo --realtime                       # the sim at wall-clock rate
+    ros2 run lff_learner demo --task golf_wavy --method multidonut --model last   # parameter space
+
+With ``--method multidonut`` ([GB12] Sect. 6-7) the session runs in parameter space on a
+mini-golf task: the trial manager draws one theta (ball x, y, speed, angle) per trial from the
+MultiDonut model built from a shipped player's failed attempts (``--player``), and the sim's
+putter plays it; no learner node is started.
 """
 from __future__ import annotations
 
@@ -29,7 +35,8 @@ from lff_common.outcome import ExitCode, exit_code
 from lff_common.processes import ProcessGroup, ros2_run
 from lff_common.ros.goals import GoalSender
 from lff_common.ros.startup import spin_in_thread
-from lff_learner.model import METHODS
+from lff_learner.config import SESSION_METHODS
+from lff_learner.paramspace.models import MODEL_NAMES, PARAMETER_METHOD
 from lff_learner.ros.labels import LabelClient, prompt_label
 from lff_learner.session import LABEL_MODES, SessionDirectory
 
@@ -40,8 +47,14 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--task", default="flipup", choices=task_names(),
                     help="task scene (default: flipup)")
-    ap.add_argument("--method", default="dmm", choices=METHODS,
-                    help="dmm (Donut Mixture Model), mean (GMR baseline) or balanced")
+    ap.add_argument("--method", default="dmm", choices=SESSION_METHODS,
+                    help="dmm (Donut Mixture Model), mean (GMR baseline), balanced, or "
+                         "multidonut (parameter space, the golf tasks)")
+    ap.add_argument("--model", default="last", choices=MODEL_NAMES,
+                    help="multidonut: the model of [GB12] Sect. 7 (default: last)")
+    ap.add_argument("--player", default="S",
+                    help="multidonut: the shipped player whose attempts seed the model "
+                         "(bags/<task>/player_<player>; default S)")
     ap.add_argument("--labels", default="auto", choices=LABEL_MODES,
                     help="auto: the sim's task monitor labels trials; human: you do, here")
     ap.add_argument("--reward", action="store_true",
@@ -51,7 +64,8 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     ap.add_argument("--seed", type=int, default=1, help="session seed (default 1)")
     ap.add_argument("--max-trials", type=int, default=20, help="trial budget (default 20)")
     ap.add_argument("--demo-bags", nargs="*", default=[],
-                    help="demonstration bags (default: bags/<task>/*)")
+                    help="demonstration bags (default: bags/<task>/*; multidonut: the "
+                         "player's bag)")
     ap.add_argument("--session-dir", help="where trial bags go (default: "
                     "sessions/<task>_<method>_seed<seed>_<time>); an existing one is resumed")
     return ap.parse_args(argv)
@@ -59,13 +73,15 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
 
 def main(args: list[str] | None = None) -> None:
     opts = parse_args((sys.argv if args is None else args)[1:])
+    parameters = opts.method == PARAMETER_METHOD
+    method = f"{opts.method}_{opts.model}" if parameters else opts.method
     session_dir = Path(opts.session_dir or
-                       f"sessions/{opts.task}_{opts.method}_seed{opts.seed}_"
+                       f"sessions/{opts.task}_{method}_seed{opts.seed}_"
                        f"{datetime.now():%Y%m%d-%H%M%S}").resolve()
     session = SessionDirectory(session_dir)
     session_dir.mkdir(parents=True, exist_ok=True)
     robot = get_task(opts.task).robot
-    print(f"lff demo: {opts.task} on the {robot.upper()} with {opts.method}, "
+    print(f"lff demo: {opts.task} on the {robot.upper()} with {method.replace('_', ' ')}, "
           f"{opts.labels} labels{', reward-weighted' if opts.reward else ''}, seed {opts.seed},"
           f" {'realtime' if opts.realtime else 'lockstep'} sim "
           f"(ROS_DOMAIN_ID={os.environ.get('ROS_DOMAIN_ID', '0')})", flush=True)
@@ -83,11 +99,12 @@ def main(args: list[str] | None = None) -> None:
             group.start("sim", ros2_run("lff_sim_bridge", "sim", {
                 "robot": robot, "task": opts.task,
                 "mode": "realtime" if opts.realtime else "lockstep", "seed": opts.seed}))
-            group.start("learner", ros2_run("lff_learner", "learner", {
-                "method": opts.method, "seed": opts.seed,
-                "model_dir": str(session.model_dir)}))
-            group.start("trial_manager", ros2_run("lff_learner", "trial_manager",
-                                                  {"max_trials": opts.max_trials}))
+            if not parameters:  # a parameter-space session draws in the trial manager
+                group.start("learner", ros2_run("lff_learner", "learner", {
+                    "method": opts.method, "seed": opts.seed,
+                    "model_dir": str(session.model_dir)}))
+            group.start("trial_manager", ros2_run("lff_learner", "trial_manager", {
+                "max_trials": opts.max_trials, "player": opts.player}))
             status = run_session(opts, sender, labeller, group, session)
         except KeyboardInterrupt:
             print("\ninterrupted: stopping the session and every node", flush=True)
@@ -115,7 +132,8 @@ def run_session(opts: argparse.Namespace, sender: GoalSender, labeller: LabelCli
                            label_mode=opts.labels,
                            reward_mode=RunSession.Goal.REWARD_ON if opts.reward
                            else RunSession.Goal.REWARD_OFF, seed=opts.seed,
-                           session_dir=str(session.path))
+                           session_dir=str(session.path),
+                           model=opts.model if opts.method == PARAMETER_METHOD else "")
     t0 = time.monotonic()
     lines: list[str] = []
 
@@ -123,8 +141,10 @@ def run_session(opts: argparse.Namespace, sender: GoalSender, labeller: LabelCli
         fb = msg.feedback
         verdict = "SUCCESS" if fb.success else f"failure ({fb.failure_mode or '?'})"
         reward = "   -  " if math.isnan(fb.reward) else f"{fb.reward:.3f}"
-        line = (f"trial {fb.trial_id:2d}  {verdict:<22} reward {reward}  exploration "
-                f"{fb.exploration:.2f}  peak {fb.peak_limit_fraction:4.0%} of limit  "
+        how = (f"theta [{', '.join(f'{v:6.3f}' for v in fb.parameters)}]" if fb.parameters
+               else f"exploration {fb.exploration:.2f}  peak {fb.peak_limit_fraction:4.0%} "
+                    "of limit")
+        line = (f"trial {fb.trial_id:2d}  {verdict:<22} reward {reward}  {how}  "
                 f"{fb.duration:5.2f} s sim  {time.monotonic() - t0:6.1f} s elapsed")
         lines.append(line)
         print(line, flush=True)
@@ -133,8 +153,9 @@ def run_session(opts: argparse.Namespace, sender: GoalSender, labeller: LabelCli
     if handle is None or not handle.accepted:
         print("the trial manager refused the session", file=sys.stderr)
         return ExitCode.NOT_DONE
-    print(f"{'trial':>7} {'outcome':<24}{'reward':<13}{'exploration':<17}"
-          f"{'command peak':<23}time", flush=True)
+    print(f"{'trial':>7} {'outcome':<24}{'reward':<13}"
+          + (f"{'theta':<40}" if opts.method == PARAMETER_METHOD else
+             f"{'exploration':<17}{'command peak':<23}") + "time", flush=True)
     result_future = sender.get_result_async(handle)
     try:
         while not result_future.done():
@@ -158,7 +179,8 @@ def run_session(opts: argparse.Namespace, sender: GoalSender, labeller: LabelCli
     result = result_future.result().result
     print(result.message, flush=True)
     if session.plot_path.exists():
-        print(f"state-velocity plot: {session.plot_path}", flush=True)
+        space = "parameter-space" if opts.method == PARAMETER_METHOD else "state-velocity"
+        print(f"{space} plot: {session.plot_path}", flush=True)
     return exit_code(result.status)
 
 

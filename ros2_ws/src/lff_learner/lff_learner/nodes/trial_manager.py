@@ -11,8 +11,15 @@ lff_msgs/TrialOutcome on ``~/trial_outcome``; until the first success or the tri
 spent. Sessions come from the ``~/run_session`` action (lff_msgs/action/RunSession) or, with
 ``autostart:=true``, from the parameters alone.
 
+With method ``multidonut`` a session is a parameter-space session ([GB12] Sect. 6-7) on a
+parameter-space task (mini-golf): the trial manager itself draws one theta per trial from the
+MultiDonut model it built from a player's bag of attempts, resets the sim with it, streams the
+task controller's commands (the putter's stroke) and records the trial; the learner node takes
+no part.
+
 The loop is :class:`lff_learner.runner.SessionRunner`'s, the DDS adapters are in
-:mod:`lff_learner.ros.session_io`; this file turns goals into sessions. Resumable: a trial's bag
+:mod:`lff_learner.ros.session_io` (and :mod:`lff_learner.ros.parameter_world`); this file turns
+goals into sessions. Resumable: a trial's bag
 is complete only once it holds its label and outcome; restarting a session on its directory
 discards a trial in progress, brings the learner up to date and continues. A learner or sim
 that goes away mid-trial costs that trial only: it is discarded, the manager waits for the node
@@ -38,10 +45,16 @@ from lff_common.ros.parameters import declare_parameters
 from lff_common.ros.qos import profile
 from lff_common.ros.startup import spin_in_thread, start_node
 from lff_learner.config import TRIAL_MANAGER
+from lff_learner.paramspace.learner import PARAMETER_METHOD, ParameterLearner
+from lff_learner.paramspace.plotting import plot_parameter_session
 from lff_learner.plotting import plot_session
+from lff_learner.ros.parameter_world import DdsParameterWorld
 from lff_learner.ros.session_io import DdsLearner, DdsWorld, HumanLabeller, SessionIo
 from lff_learner.runner import AutoLabeller, SessionResult, SessionRunner
 from lff_learner.session import SessionDirectory, SessionSettings
+from lff_sim_bridge.parameter_task import ParameterTask
+from lff_sim_bridge.platforms import platform_names
+from lff_sim_bridge.task import get_task
 from lff_common.bags import BagError
 from lff_msgs.action import RunSession
 from lff_msgs.msg import TrialOutcome
@@ -116,20 +129,28 @@ class TrialManager(Node):
         wanted = {name: value for name, value in (
             ("task", goal.task), ("method", goal.method), ("label_mode", goal.label_mode),
             ("session_dir", goal.session_dir), ("demo_bags", list(goal.demo_bags)),
-            ("max_trials", goal.max_trials)) if value}
+            ("max_trials", goal.max_trials), ("model", goal.model)) if value}
         if goal.reward_mode != RunSession.Goal.REWARD_PARAMETER:
             wanted["reward_mode"] = goal.reward_mode == RunSession.Goal.REWARD_ON
         if goal.seed != RunSession.Goal.SEED_PARAMETER:
             wanted["seed"] = goal.seed
         c = TRIAL_MANAGER.replace(c, prefix="", **wanted)
+        parameterised = isinstance(get_task(c.task), ParameterTask)
+        if parameterised != (c.method == PARAMETER_METHOD):
+            raise ValueError(
+                f"method {c.method} cannot run task {c.task}: a parameter-space task "
+                f"({', '.join(n for n in platform_names() if n != 'abstract_4d')}) runs with "
+                f"method {PARAMETER_METHOD}, the others with a velocity policy")
         bags = [str(Path(b).expanduser().resolve()) for b in c.demo_bags or self._shipped(c)]
         missing = [b for b in bags if not Path(b).exists()]
         if missing:
             raise ValueError(f"demonstration bag(s) not found: {', '.join(missing)}")
-        directory = c.session_dir or f"~/.ros/lff_sessions/{c.task}_{c.method}_seed{c.seed}"
+        method = f"{c.method}_{c.model}" if parameterised else c.method
+        directory = c.session_dir or f"~/.ros/lff_sessions/{c.task}_{method}_seed{c.seed}"
         settings = SessionSettings(task=c.task, method=c.method, demo_bags=tuple(bags),
                                    seed=c.seed, label_mode=c.label_mode,
-                                   reward_mode=c.reward_mode)
+                                   reward_mode=c.reward_mode,
+                                   model=c.model if parameterised else "")
         return settings, SessionDirectory(Path(directory)), c.max_trials
 
     def _shipped(self, config: Any) -> list[str]:
@@ -137,6 +158,12 @@ class TrialManager(Node):
                                    if "LFF_ROOT" in os.environ else None)
         if root is None:
             raise ValueError("no demo_bags given and neither bags_dir nor $LFF_ROOT is set")
+        if config.method == PARAMETER_METHOD:
+            player = Path(root) / config.task / f"player_{config.player}"
+            if not (player / "metadata.yaml").is_file():
+                raise ValueError(f"no attempts of player {config.player} at {config.task}: "
+                                 f"{player} is not a bag")
+            return [str(player)]
         bags = sorted(str(p.parent) for p in (Path(root) / config.task).glob("*/metadata.yaml"))
         if not bags:
             raise ValueError(f"no demonstration bags under {Path(root) / config.task}")
@@ -166,12 +193,20 @@ class TrialManager(Node):
                     failure_mode=record.failure_mode, bag_path=record.bag_path,
                     state="trial done", peak_speed=summary.peak_speed,
                     peak_limit_fraction=summary.peak_limit_fraction,
-                    stop_reason=summary.stop_reason))
+                    stop_reason=summary.stop_reason, parameters=list(record.parameters)))
 
-            runner = SessionRunner(DdsLearner(self.io),
-                                   DdsWorld(self.io, self.config.robot, self._outcome_pub.publish),
-                                   labeller, self.get_logger(), cancelled=self._cancel,
-                                   on_trial=on_trial, plot=self._plot)
+            if settings.method == PARAMETER_METHOD:
+                learner = ParameterLearner(get_task(settings.task).space, settings.model,
+                                           self.get_logger())
+                adapters = (learner, DdsParameterWorld(
+                    self.io, learner, self.config.robot, self._outcome_pub.publish,
+                    self.config.control_rate), self._plot_parameters)
+            else:
+                adapters = (DdsLearner(self.io), DdsWorld(self.io, self.config.robot,
+                                                          self._outcome_pub.publish),
+                            self._plot)
+            runner = SessionRunner(adapters[0], adapters[1], labeller, self.get_logger(),
+                                   cancelled=self._cancel, on_trial=on_trial, plot=adapters[2])
             return _result(runner.run(settings, directory, max_trials))
         finally:
             self._busy.release()
@@ -181,6 +216,17 @@ class TrialManager(Node):
         try:
             plot_session(list(settings.demo_bags), records, directory.plot_path,
                          title=f"{settings.task}, {settings.method}")
+            self.get_logger().info(f"plot of the session: {directory.plot_path}")
+        except (BagError, ValueError, OSError) as exc:
+            self.get_logger().warning(f"no plot of the session: {exc}")
+
+
+    def _plot_parameters(self, settings: SessionSettings, directory: SessionDirectory,
+                         records: list) -> None:
+        try:
+            plot_parameter_session(list(settings.demo_bags), settings.task,
+                                   get_task(settings.task).space, records, directory.plot_path,
+                                   title=f"{settings.task}, {settings.method} {settings.model}")
             self.get_logger().info(f"plot of the session: {directory.plot_path}")
         except (BagError, ValueError, OSError) as exc:
             self.get_logger().warning(f"no plot of the session: {exc}")

@@ -59,11 +59,18 @@ class SessionIo:
         self.status: ModelStatus | None = None
         self.summary: TrialSummary | None = None
         self.wake = threading.Event()
+        self.controller: Callable[[int, bytes], None] | None = None
+        """Called (under ``lock``) with (stamp [ns], the raw state) for every state while a
+        parameter-space trial's controller answers them (:mod:`lff_learner.ros.parameter_world`)."""
+        self.record_from = 0
+        """States stamped earlier [ns] are not recorded (a parameter-space trial's bag starts
+        at its start state)."""
         n = self.node
         n.create_subscription(JointState, config.state_topic, self._on_state,
                               profile(interfaces.RECORD), raw=True)
         n.create_subscription(Float64MultiArray, config.command_topic, self._on_command,
                               profile(interfaces.RECORD), raw=True)
+        self._commands: Any = None
         n.create_subscription(TrialOutcome, config.outcome_topic, self._on_outcome,
                               profile(interfaces.EVENTS))
         learner, sim = config.learner.rstrip("/"), config.sim.rstrip("/")
@@ -95,9 +102,12 @@ class SessionIo:
         with self.lock:
             self.sim_time = t
             # A lockstep sim waiting for its first command publishes its state again.
-            if self.recorder is not None and t != self.recorded_until:
+            if self.recorder is not None and t != self.recorded_until and \
+                    stamp >= self.record_from:
                 self.recorder.write(JOINT_STATES_TOPIC, stamp, data)
                 self.recorded_until = t
+            if self.controller is not None:
+                self.controller(stamp, data)
 
     def _on_command(self, data: bytes) -> None:
         with self.lock:
@@ -115,6 +125,15 @@ class SessionIo:
     def _on_summary(self, msg: TrialSummary) -> None:
         self.summary = msg
         self.wake.set()
+
+    def command_publisher(self) -> Any:
+        """The publisher of a parameter-space trial's commands on ``command_topic`` (made on
+        first use: velocity sessions leave the commands to the learner)."""
+        if self._commands is None:
+            self._commands = self.node.create_publisher(Float64MultiArray,
+                                                        self.config.command_topic,
+                                                        profile(interfaces.SENSOR_DATA))
+        return self._commands
 
     # -- calls and waits (the session thread) --------------------------------------------------
 
