@@ -1,7 +1,8 @@
 """The shipped demonstration bags (bags/, written by tools/make_bags.py): they read with both
 bag readers, carry their labels, hold what the README promises (one WAM failure of each kind,
-the refined NAO throws labelled by the robot's execution), and the learner fits from them, in
-the library and through the learner node's ~/fit.
+the refined NAO throws labelled by the robot's execution, the six players' attempts at every
+parameter-space platform), and the learner fits from them, in the library and through the
+learner node's ~/fit.
 """
 from __future__ import annotations
 
@@ -19,7 +20,9 @@ from lff_learner.model import fit_model
 from lff_msgs.srv import FitModel
 from lff_sim_bridge.sim import Simulation
 from lff_sim_bridge.task import get_task
-from lff_common.bags import read_bag, read_demo_bag
+from lff_common.bags import read_attempts_bag, read_bag, read_demo_bag
+from lff_sim_bridge.platforms import get_platform
+from lff_teach.players import PLAYERS
 from lff_teach.synthetic_skeleton import N_ACTORS, N_REPETITIONS, sparse_throws
 
 BAGS = Path(__file__).resolve().parents[1] / "bags"
@@ -158,3 +161,33 @@ def test_the_learner_node_fits_from_the_shipped_bags(ros, launch, tmp_path):
         assert status.fitted and status.method == method
         assert list(status.joints) == [get_task(task_name).joint]
         assert list(status.merged_bags) == bags and status.n_components >= 1
+
+
+PLAYER_PLATFORMS = ("golf_wavy", "golf_arctan", "golf_wavy_2d", "golf_arctan_2d", "abstract_4d")
+
+
+@pytest.mark.parametrize("platform_name", PLAYER_PLATFORMS)
+def test_each_platform_has_the_six_players_who_tried_until_they_succeeded(platform_name):
+    platform = get_platform(platform_name)
+    bags = bags_of(platform_name)
+    assert [b.name for b in bags] == sorted(f"player_{p.name}" for p in PLAYERS)
+    for bag in bags:
+        attempts = read_attempts_bag(bag)
+        assert attempts.info.kind == "attempts" and attempts.info.success
+        assert attempts.info.demonstrator == bag.name.removeprefix("player_")
+        assert attempts.info.joints == platform.space.names
+        outcomes = [a.outcome for a in attempts.attempts]
+        assert len(outcomes) >= 3 and outcomes[-1].success   # tools/make_bags.py MIN_ATTEMPTS
+        assert not any(o.success for o in outcomes[:-1])
+        theta = np.array([a.parameters.values for a in attempts.attempts])
+        assert np.all(platform.space.contains(theta))
+    first = read_attempts_bag(bags[0]).attempts
+    assert {t: len(m) for t, m in mcap_messages(bags[0]).items()} == {
+        "/lff/trial_parameters": len(first), "/lff/trial_outcome": len(first),
+        "/lff/demo_info": 1}
+    # a player's attempts are what the platform gives for their theta: replay a first and a
+    # last one
+    for attempt in (first[0], first[-1]):
+        o = platform.attempt(attempt.parameters.values).outcome
+        assert (o.success, o.failure_mode, o.reward) == (
+            attempt.outcome.success, attempt.outcome.failure_mode, attempt.outcome.reward)

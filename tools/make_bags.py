@@ -6,6 +6,7 @@ Usage (after ``source env.sh``)::
     python tools/make_bags.py                 # refuses to touch an existing bags/<task>/
     python tools/make_bags.py --force         # replaces them
     python tools/make_bags.py --tasks flipup --out /tmp/bags
+    python tools/make_bags.py --tasks players --force   # only the players' attempts (in process)
 
 What it does, every node a process of its own (``ros2 run``, lff_common.processes) in a DDS
 domain of its own (``--domain``; the loopback settings of env.sh):
@@ -24,6 +25,14 @@ domain of its own (``--domain``; the loopback settings of env.sh):
 3. NAO labels: each refined throw is executed by the NAO in the in-process Simulation
    (:func:`lff_teach.replay.replay`) and its bag relabelled with the verdict, failure mode and
    reward (``rewrite_demo_info``). ``<out>/nao_basket/actorNN_repR/``.
+4. Players ([GB12] Sect. 7, the parameter-space platforms ``golf_wavy``, ``golf_arctan``,
+   ``golf_wavy_2d``, ``golf_arctan_2d``, ``abstract_4d``): each of the six simulated players
+   (:data:`lff_teach.players.PLAYERS`) tries the platform in process (the golf tasks in their
+   Simulation) until they succeed; their attempts go into ``<out>/<platform>/player_<P>/``
+   (a bag of attempts, :mod:`lff_common.bags.attempts`). A player's seed is the first from
+   :data:`PLAYER_FIRST_SEED` at which they need at least :data:`MIN_ATTEMPTS` attempts (a
+   first or second try that succeeds leaves the models one failure or none to learn from),
+   printed with the number of seeds skipped.
 
 Same seeds, same bags: the recorded messages (header stamps, values) and labels repeat; the
 log times the teach node gives them (its receive times) may differ by a period.
@@ -42,6 +51,12 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 WAM_TASKS = ("flipup", "basket")
+PLAYER_TASKS = ("golf_wavy", "golf_arctan", "golf_wavy_2d", "golf_arctan_2d", "abstract_4d")
+PLAYER_FIRST_SEED = 1
+MIN_ATTEMPTS = 3
+"""The fewest attempts of a shipped player (at least two failures to build a model from)."""
+PLAYER_SEEDS = 50
+"""Seeds tried per player before giving up."""
 FIRST_SEED = 1
 """Seed of the first try of every WAM demonstration."""
 SEED_TRIES = 10
@@ -62,8 +77,9 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--out", type=Path, default=ROOT / "bags",
                         help="where the bags go (default: %(default)s)")
-    parser.add_argument("--tasks", nargs="+", default=[*WAM_TASKS, "nao_basket"],
-                        choices=[*WAM_TASKS, "nao_basket"], help="what to make (default: all)")
+    parser.add_argument("--tasks", nargs="+", default=[*WAM_TASKS, "nao_basket", *PLAYER_TASKS],
+                        choices=[*WAM_TASKS, "nao_basket", *PLAYER_TASKS, "players"],
+                        help="what to make (default: all; players: every player platform)")
     parser.add_argument("--force", action="store_true",
                         help="replace existing <out>/<task>/ directories")
     parser.add_argument("--domain", type=int, default=100 + os.getpid() % 100,
@@ -216,12 +232,37 @@ def nao_throws(runner: Runner, destination: Path) -> list[str]:
     return lines
 
 
+def players(platform_name: str, destination: Path) -> list[str]:
+    """The six players' attempts at ``platform_name`` into ``destination/player_<P>``."""
+    from lff_common.bags import write_attempts_bag
+    from lff_sim_bridge.platforms import get_platform
+    from lff_teach.players import PLAYERS, attempts_record, play
+
+    platform = get_platform(platform_name)
+    lines = []
+    for profile in PLAYERS:
+        for seed in range(PLAYER_FIRST_SEED, PLAYER_FIRST_SEED + PLAYER_SEEDS):
+            attempts = play(profile, platform, seed)
+            if len(attempts) >= MIN_ATTEMPTS:
+                break
+        else:
+            raise SystemExit(f"{platform_name}: player {profile.name} never needed "
+                             f"{MIN_ATTEMPTS} attempts in {PLAYER_SEEDS} seeds")
+        info, records = attempts_record(profile, platform, attempts)
+        write_attempts_bag(destination / f"player_{profile.name}", info, records)
+        lines.append(f"player {profile.name}: seed {seed} ({seed - PLAYER_FIRST_SEED} skipped), "
+                     f"{len(attempts)} attempts, last: {attempts[-1].outcome.note}")
+    return lines
+
+
 def size(path: Path) -> int:
     return sum(p.stat().st_size for p in path.rglob("*") if p.is_file())
 
 
 def main(argv: list[str]) -> int:
     args = parse_args(argv)
+    args.tasks = list(dict.fromkeys(
+        t for task in args.tasks for t in (PLAYER_TASKS if task == "players" else [task])))
     existing = [args.out / t for t in args.tasks if (args.out / t).exists()]
     if existing and not args.force:
         print(f"make_bags: {', '.join(map(str, existing))} exist; --force replaces them",
@@ -232,6 +273,11 @@ def main(argv: list[str]) -> int:
     staged = work / "bags"
     print(f"make_bags: DDS domain {args.domain}, work directory {work}", flush=True)
     for task in args.tasks:
+        if task in PLAYER_TASKS:
+            print(f"{task}: six players until they succeed", flush=True)
+            for line in players(task, staged / task):
+                print(f"  {line}", flush=True)
+            continue
         if task == "nao_basket":
             print("nao_basket: 36 synthetic throws at 30 fps (about 2.5 min)", flush=True)
             for line in nao_throws(runner, staged / task):

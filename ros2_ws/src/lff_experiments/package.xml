@@ -9,9 +9,11 @@
   <maintainer email="maintainers@lff-robotics.org">LfF maintainers</maintainer>
   <license>Apache-2.0</license>
 
-  <!-- exactly the lff packages the code imports (lff_learner: atomic_write); an experiment
+  <!-- exactly the lff packages the code imports (lff_common: atomic_write and the bags;
+       lff_learner: the in-process sessions of the multidonut experiment); an experiment
        definition that imports lff_sim_bridge or lff_teach adds it here -->
   <exec_depend>lff_common</exec_depend>
+  <exec_depend>lff_learner</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>

@@ -13,7 +13,7 @@ import importlib
 from .experiment import Experiment
 
 #: Modules of this package that register experiments when imported.
-SHIPPED = ("lff_experiments.selfcheck",)
+SHIPPED = ("lff_experiments.selfcheck", "lff_experiments.multidonut")
 
 _EXPERIMENTS: dict[str, Experiment] = {}
 _loaded = False

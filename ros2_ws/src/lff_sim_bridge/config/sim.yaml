@@ -4,10 +4,10 @@
 # An empty list means "the default" that the description gives.
 /**:
   ros__parameters:
-    # robot model (one of: wam, ur5, baxter, nao)
+    # robot model (one of: wam, ur5, baxter, nao, putter)
     robot: wam
     # task scene (a registered task name); empty: the robot's default (wam flipup, nao nao_basket,
-    # the others none); none: the robot alone
+    # putter golf_wavy, the others none); none: the robot alone
     task: ""
     # lockstep (one control period per command) | realtime (steps at wall-clock rate with the latest
     # command) (one of: lockstep, realtime)

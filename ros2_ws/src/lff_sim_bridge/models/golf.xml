@@ -1,6 +1,6 @@
 <!--
 Mini-golf ([GB12] Sect. 7, Fig. 9): a 4 x 2 m green (x 0..4 m, y -1..1 m, its level 0.15 m above
-the floor), a golf ball and a hole at (3.3, 0.2) m, putted by the putter robot (putter.xml),
+the floor), a golf ball and a hole at (2.8, 0.15) m, putted by the putter robot (putter.xml),
 which the task sets down at the ball (lff_sim_bridge/tasks/golf.py documents the task).
 
 The green is the height field "green" (401 x 201 points, 1 cm apart); its heights are written by
@@ -26,9 +26,9 @@ friction (the face imparts no spin).
   <worldbody>
     <geom name="green" type="hfield" hfield="green" pos="2 0 0.03" material="turf"
           friction="0.6 0.005 0.0001" contype="1" conaffinity="1"/>
-    <geom name="flag_pole" type="cylinder" size="0.006 0.4" pos="3.3 0.2 0.45"
+    <geom name="flag_pole" type="cylinder" size="0.006 0.4" pos="2.8 0.15 0.45"
           rgba="0.95 0.95 0.95 1"/>
-    <geom name="flag" type="box" size="0.08 0.002 0.05" pos="3.386 0.2 0.8"
+    <geom name="flag" type="box" size="0.08 0.002 0.05" pos="2.886 0.15 0.8"
           rgba="0.9 0.15 0.1 1"/>
     <body name="ball" pos="0.8 0 0.17135">
       <freejoint name="ball"/>

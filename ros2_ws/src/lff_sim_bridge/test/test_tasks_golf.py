@@ -14,7 +14,8 @@ from lff_sim_bridge.tasks.golf import (BALL_RADIUS, FIXED_BALL, PENDULUM, REWARD
                                        backswing)
 from lff_sim_bridge.tasks.greens import GREENS, GREEN_LEVEL, HOLE, fill_hfield, max_slope
 
-HOLED = {"golf_wavy": [0.8, 0.0, 2.4, 0.05], "golf_wavy_2d": [2.4, 0.05]}
+HOLED = {"golf_wavy": [0.6462, -0.2295, 1.8137, 0.122], "golf_wavy_2d": [1.7151, -0.0226],
+         "golf_arctan_2d": [2.2227, -0.0262]}
 """Shots that hole (measured; docs/tasks.md has the windows)."""
 
 
@@ -89,6 +90,8 @@ def test_a_stroke_peaks_at_the_bottom_with_the_commanded_head_speed():
 @pytest.mark.parametrize("task, theta, mode", [
     ("golf_wavy", HOLED["golf_wavy"], ""),
     ("golf_wavy_2d", HOLED["golf_wavy_2d"], ""),
+    ("golf_arctan_2d", HOLED["golf_arctan_2d"], ""),
+    ("golf_arctan_2d", [1.5, 0.0], "short"),
     ("golf_wavy_2d", [0.8, 0.0], "short"),
     ("golf_wavy_2d", [3.0, -0.5], "off_green"),
 ])

@@ -1,6 +1,6 @@
 """Mini-golf ([GB12] Sect. 7, Fig. 9): putt a ball into a hole on a wavy or a tiered green.
 
-The scene (``models/golf.xml``): a 4 x 2 m green with a hole at (3.3, 0.2) m (the greens:
+The scene (``models/golf.xml``): a 4 x 2 m green with a hole at (2.8, 0.15) m (the greens:
 :mod:`.greens`), a golf ball, and the putter robot (``models/putter.xml``): a pendulum putter
 whose ``putter/aim_joint`` turns it about the vertical through the ball and whose
 ``putter/swing_joint`` swings the head.
@@ -13,7 +13,7 @@ A trial is one parameter vector ([GB12] Sect. 7's four parameters):
   ball; the base is not a joint);
 - ``speed`` [m/s], 0.5..3: the head's speed as it passes the bottom of its swing, where it meets
   the ball;
-- ``angle`` [rad], -0.6..0.6: the aim, from +x (towards the green's far end) counter-clockwise.
+- ``angle`` [rad], -0.5..0.5: the aim, from +x (towards the green's far end) counter-clockwise.
 
 The controller (:meth:`GolfTask.command`) is a putting stroke of fixed tempo: the swing joint
 starts at the backswing angle ``-phi0`` and moves to ``+phi0`` along a minimum-jerk profile of
@@ -74,7 +74,7 @@ TEE = ((0.4, 1.2), (-0.6, 0.6))
 """Where the ball may be placed: x and y ranges [m]."""
 SPEEDS = (0.5, 3.0)
 """Head speeds [m/s]."""
-ANGLES = (-0.6, 0.6)
+ANGLES = (-0.5, 0.5)
 """Aims [rad]."""
 FIXED_BALL = (0.8, 0.0)
 """The ball's place in the 2-parameter tasks [m]."""

@@ -15,7 +15,7 @@ Both rise at most 6.3 % (wavy) and 13 % (on the arctan's edge), gentle enough th
 rest stays put on the wavy green and wherever a ball may be placed (the green's rolling
 resistance holds it below 7 %, :data:`lff_sim_bridge.tasks.golf.ROLLING_RESISTANCE`). The
 green is 4 x 2 m (x from 0 to 4 m, y from -1 to 1 m); the hole, 108 mm across (a real golf
-hole) and 100 mm deep, is at (3.3, 0.2) m on both. Heights are relative to the green's level
+hole) and 100 mm deep, is at (2.8, 0.15) m on both, 1.6 to 2.5 m from where the ball may lie. Heights are relative to the green's level
 :data:`GREEN_LEVEL` above the floor; off the green the ball falls onto the floor.
 
 The scene's height field (``models/golf.xml``, asset ``green``) is sampled on a 1 cm grid
@@ -34,7 +34,7 @@ GREEN_LENGTH, GREEN_WIDTH = 4.0, 2.0
 """The green's extent [m]: x in [0, 4], y in [-1, 1]."""
 GREEN_LEVEL = 0.15
 """Height of the green's zero level above the floor [m]."""
-HOLE = np.array([3.3, 0.2])
+HOLE = np.array([2.8, 0.15])
 """The hole's centre (x, y) [m]."""
 HOLE_RADIUS = 0.054
 """[m]: a 108 mm golf hole."""
