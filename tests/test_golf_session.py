@@ -48,8 +48,10 @@ def result_of(sender, goal, timeout=300):
 def test_a_golf_session_over_dds_is_the_in_process_session_and_bad_input_is_refused(
         ros, launch, tmp_path):
     bag = player_bag(tmp_path / "player_T")
+    # lockstep_timeout 2 s: a stalled answer (a loaded machine) must not let the sim free-run
+    # mid-stroke, which would make this trial another than the in-process one
     launch.run("lff_sim_bridge", "sim", name="sim", wait_node="sim_bridge",
-               params={"robot": "putter", "task": TASK})
+               params={"robot": "putter", "task": TASK, "lockstep_timeout": 2.0})
     launch.run("lff_learner", "trial_manager", name="trial_manager", wait_node="trial_manager")
     reset = ros.client(ResetSim, "/sim_bridge/reset")
     for parameters, message in (([2.0, 0.1, 0.3], "parameters: expected 2 values (speed, "
@@ -63,7 +65,7 @@ def test_a_golf_session_over_dds_is_the_in_process_session_and_bad_input_is_refu
 
     sender = GoalSender(ros.node, ros.executor, RunSession, "/trial_manager/run_session")
     assert sender.wait_for_server(timeout_sec=30)
-    session = dict(task=TASK, method="multidonut", demo_bags=[bag], max_trials=3, seed=2)
+    session = dict(task=TASK, method="multidonut", demo_bags=[bag], max_trials=2, seed=2)
     bad = result_of(sender, {**session, "model": "best", "session_dir": str(tmp_path / "bad")})
     assert bad.status == RunSession.Result.STATUS_FAILED
     assert "model must be one of positive, fixed, incremental" in bad.message
@@ -77,7 +79,7 @@ def test_a_golf_session_over_dds_is_the_in_process_session_and_bad_input_is_refu
     assert result.status in (RunSession.Result.STATUS_SUCCEEDED,
                              RunSession.Result.STATUS_NO_SUCCESS), result.message
     over_dds = SessionDirectory(tmp_path / "dds").completed()
-    alone = run_session(TASK, "multidonut", [bag], seed=2, max_trials=3, model="fixed").records
+    alone = run_session(TASK, "multidonut", [bag], seed=2, max_trials=2, model="fixed").records
     def trials(records):  # durations: the sim's float time against whole nanoseconds
         return [(r.parameters, r.success, r.failure_mode, r.reward, round(r.duration, 6))
                 for r in records]

@@ -8,7 +8,7 @@ from geometry_msgs.msg import Point
 from rclpy.serialization import deserialize_message, serialize_message
 
 from lff_msgs.action import RunSession
-from lff_msgs.msg import DemoInfo, ModelStatus, Skeleton, TrialOutcome
+from lff_msgs.msg import DemoInfo, ModelStatus, Skeleton, TrialOutcome, TrialParameters
 from lff_msgs.srv import (FitModel, LabelDemo, LabelTrial, QueryVelocity, ResetSim, StartDemo,
                           StopDemo, UpdateModel)
 from lff_common.bags.typestore import typestore
@@ -44,7 +44,14 @@ def demo_info():
                     demonstrator="scripted-1", kind="kinesthetic", note="")
 
 
-MESSAGES = [trial_outcome, model_status, skeleton, demo_info]
+def trial_parameters():
+    return TrialParameters(trial_id=3, task="golf_wavy", names=["ball_x", "ball_y", "speed",
+                                                               "angle"],
+                           values=[0.8, -0.1, 1.9, 0.05], source="multidonut last",
+                           proposals=2)
+
+
+MESSAGES = [trial_outcome, model_status, skeleton, demo_info, trial_parameters]
 
 
 def fields_equal(a, b):

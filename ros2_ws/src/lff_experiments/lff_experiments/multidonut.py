@@ -20,8 +20,9 @@ player) pairs each model was best at. The figure shows the table as one heat map
 
 Options: ``platforms``, ``players``, ``models`` (comma-separated), ``golf_trials`` and
 ``abstract_trials`` (the trial budgets: a golf trial is a MuJoCo shot, 0.1-0.4 s; an abstract
-trial is arithmetic, under a millisecond), ``bags`` (where the players' bags are; default the
-project's ``bags/``). Job keys are ``<platform>-<player>-<model>-s<seed>``.
+trial is arithmetic, about a millisecond), ``weights`` (models 6 and 7's weighting of the
+attempts, ``linear`` by default: [GB12] leaves it open, math.md §6.4), ``bags`` (where the
+players' bags are; default the project's ``bags/``). Default: 2 restarts. Job keys are ``<platform>-<player>-<model>-s<seed>``.
 """
 from __future__ import annotations
 
@@ -56,7 +57,7 @@ def run_job(params: dict, rng_seed: np.random.SeedSequence) -> dict:
     ----------
     params : dict
         ``platform``, ``player``, ``model``, ``bag`` (the player's bag), ``seed`` (the restart,
-        for the table) and ``max_trials``.
+        for the table), ``max_trials`` and ``weights`` (models 6 and 7's weighting).
     rng_seed : numpy.random.SeedSequence
         The job's seed: the session's seed is drawn from it, and the session's draws come
         from that (the learner's streams).
@@ -70,6 +71,7 @@ def run_job(params: dict, rng_seed: np.random.SeedSequence) -> dict:
     """
     from lff_common.bags import read_attempts_bag
     from lff_learner.inprocess import run_session
+    from lff_learner.paramspace.models import ModelOptions
 
     class Quiet:
         def info(self, message: str) -> None:
@@ -81,7 +83,8 @@ def run_job(params: dict, rng_seed: np.random.SeedSequence) -> dict:
     start = time.process_time()
     result = run_session(params["platform"], "multidonut", [params["bag"]],
                          seed=int(rng_seed.generate_state(1)[0]),
-                         max_trials=params["max_trials"], model=params["model"], log=Quiet())
+                         max_trials=params["max_trials"], model=params["model"],
+                         model_options=ModelOptions(weights=params["weights"]), log=Quiet())
     if not result.records:
         raise RuntimeError(f"the session did not run: {result.message}")
     return {"trials": len(result.records), "success": bool(result.first_success),
@@ -103,6 +106,9 @@ def _names(text: str, option: str, known: tuple[str, ...] | None = None) -> list
 def make_jobs(options: dict[str, Any], seeds: list[int]) -> Iterator[tuple[str, dict]]:
     """One job per platform, player, model and restart seed."""
     bags = Path(options["bags"]) if options["bags"] else default_bags()
+    if options["weights"] not in ("linear", "exponential"):
+        raise ExperimentError(f"option 'weights' must be linear or exponential, got "
+                              f"{options['weights']!r}")
     for name in ("golf_trials", "abstract_trials"):
         if options[name] < 1:
             raise ExperimentError(f"option {name!r} must be >= 1, got {options[name]}")
@@ -117,7 +123,8 @@ def make_jobs(options: dict[str, Any], seeds: list[int]) -> Iterator[tuple[str, 
                 for seed in seeds:
                     yield (f"{platform}-{player}-{model}-s{seed}",
                            {"platform": platform, "player": player, "model": model,
-                            "bag": str(bag.resolve()), "seed": seed, "max_trials": budget})
+                            "bag": str(bag.resolve()), "seed": seed, "max_trials": budget,
+                            "weights": options["weights"]})
 
 
 def reduce(results: list[JobResult], options: dict[str, Any]) -> Reduction:
@@ -204,9 +211,11 @@ EXPERIMENT = register(Experiment(
         "platforms": Option(",".join(PLATFORMS), "comma-separated platforms"),
         "players": Option(PLAYERS, "comma-separated shipped players"),
         "models": Option(",".join(MODELS), "comma-separated models"),
-        "golf_trials": Option(40, "trial budget of a golf session (a MuJoCo shot a trial)"),
+        "golf_trials": Option(25, "trial budget of a golf session (a MuJoCo shot a trial)"),
         "abstract_trials": Option(3000, "trial budget of an abstract_4d session"),
+        "weights": Option("linear", "the attempts' weighting of models 6 (last) and 7 "
+                                    "(variable): linear or exponential"),
         "bags": Option("", "directory of the players' bags (default: the project's bags/)"),
     },
-    default_seeds=3,
+    default_seeds=2,
 ))

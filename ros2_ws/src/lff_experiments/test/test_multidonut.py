@@ -54,6 +54,7 @@ def test_a_small_table_2(tmp_path):
     ({"players": "S,S"}, "option 'players' must list distinct names"),
     ({"players": "Z"}, "no bag of player Z at golf_wavy"),
     ({"golf_trials": "0"}, "option 'golf_trials' must be >= 1"),
+    ({"weights": "uniform"}, "option 'weights' must be linear or exponential"),
 ])
 def test_bad_options_are_named(given, message):
     with pytest.raises(ExperimentError, match=message):

@@ -13,6 +13,7 @@ its motion is done) until the task's verdict.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any, Protocol, Sequence
 
@@ -110,10 +111,13 @@ class SimPlatform:
         period = sim.control_period
         positions = [sim.joint_state().position.copy()] if record else []
         commands = []
+        # Past the controller's motion (and one zero command) the last command is repeated:
+        # the same as sending zero every period, without checking it every period.
+        moving = math.ceil(task.motion_duration / period) + 1
         step = 0
         while sim.outcome() is None:
             command = task.command(step, period)
-            state = sim.step(command)
+            state = sim.step(command if step <= moving else None)
             step += 1
             if record:
                 positions.append(state.position.copy())

@@ -300,6 +300,32 @@ def draw_map(name: str, space, axes: list[np.ndarray], labels: np.ndarray, path:
     figure.savefig(path)
 
 
+def draw_greens(path: Path) -> None:
+    """Both greens' heights as contour maps, with the tee area and the hole ([GB12] Fig. 9)."""
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Circle, Rectangle
+
+    from lff_sim_bridge.tasks.golf import TEE
+    from lff_sim_bridge.tasks.greens import GREENS, HOLE, HOLE_RADIUS
+
+    x, y = np.meshgrid(np.linspace(0.0, 4.0, 401), np.linspace(-1.0, 1.0, 201))
+    figure = Figure(figsize=(10.0, 3.0), dpi=100)
+    for ax, green in zip(figure.subplots(1, 2), GREENS.values()):
+        image = ax.contourf(x, y, 1e3 * green.surface(x, y), levels=21, cmap="terrain")
+        figure.colorbar(image, ax=ax, label="height [mm]")
+        (x0, x1), (y0, y1) = TEE
+        ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, ls="--", color="k",
+                               label="where the ball may lie"))
+        ax.add_patch(Circle(HOLE, HOLE_RADIUS * 2, color="k", label="the hole (x2)"))
+        ax.set_aspect("equal")
+        ax.set_title(f"{green.name}: {green.formula}", fontsize=8)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+    figure.axes[0].legend(loc="lower right", fontsize=6)
+    figure.tight_layout()
+    figure.savefig(path)
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--tasks", nargs="*", default=None,
@@ -316,7 +342,10 @@ def main(argv: list[str] | None = None) -> None:
     if images is not None:
         images.mkdir(parents=True, exist_ok=True)
     sections = []
-    for name in args.tasks or [*task_names(), AbstractPlatform.name]:
+    names = args.tasks or [*task_names(), AbstractPlatform.name]
+    if images is not None and any(n.startswith("golf") for n in names):
+        draw_greens(images / "greens.png")
+    for name in names:
         parameterised = name == AbstractPlatform.name or isinstance(get_task(name),
                                                                     ParameterTask)
         section, summary = (study_parameters(name, args.grid, args.samples, images)

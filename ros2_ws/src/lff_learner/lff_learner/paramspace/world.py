@@ -24,7 +24,7 @@ from lff_learner.runner import SessionError, Verdict
 from lff_learner.server import ModelSummary
 from lff_learner.session import SessionSettings, TrialRecord
 from lff_learner.stream import StreamSummary
-from lff_sim_bridge.platforms import Attempt, Platform
+from lff_sim_bridge.platforms import NO_ROBOT, Attempt, Platform
 
 from .learner import PARAMETER_METHOD, ParameterLearner
 from .sampling import Draw
@@ -109,10 +109,9 @@ class PlatformWorld:
                           reward=outcome.reward, note=outcome.note, duration=outcome.time,
                           stamp=outcome.time, robot=self.platform.robot)
         robot = attempt.robot
-        reason = "no robot" if robot is None and self.platform.robot == "none" else \
-            "the controller's motion ended"
-        period = float(robot.stamps[1] - robot.stamps[0]) if robot is not None and \
-            robot.stamps.size > 1 else 0.0
+        reason = ("no robot: the platform judged theta" if self.platform.robot == NO_ROBOT
+                  else "the task's verdict (the controller's motion ended)")
+        period = float(robot.stamps[1] - robot.stamps[0]) if robot is not None else 0.0
         summary = parameter_summary(None if robot is None else robot.commands, period, reason)
         return _Run(verdict, summary, reason, attempt,
                     trial_parameters(trial_id, settings, self.platform.space.names, draw), bag)
