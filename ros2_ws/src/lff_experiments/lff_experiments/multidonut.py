@@ -138,16 +138,21 @@ def reduce(results: list[JobResult], options: dict[str, Any]) -> Reduction:
     rows, ranks, wins = [], {}, {m: 0 for m in models}
     platforms = list(dict.fromkeys(k[0] for k in cells))
     means: dict[str, np.ndarray] = {}
+    cut: dict[str, np.ndarray] = {}
+    labels: dict[str, list[str]] = {}
     for platform in platforms:
         players = [k[1] for k in cells if k[0] == platform]
         grid = np.full((len(players), len(models)), np.nan)
+        cut[platform] = np.zeros(grid.shape, dtype=bool)
         for i, player in enumerate(players):
             runs = cells[(platform, player)]
             grid[i] = [np.mean([r["trials"] for r in runs[m]]) for m in models]
+            cut[platform][i] = [any(not r["success"] for r in runs[m]) for m in models]
             censored = [f"{m} {sum(not r['success'] for r in runs[m])}" for m in models
                         if any(not r["success"] for r in runs[m])]
             attempts = next(iter(runs.values()))[0]["attempts"]
-            rows.append([platform, f"{player} ({attempts})", *grid[i].tolist(),
+            labels.setdefault(platform, []).append(f"{player} ({attempts})")
+            rows.append([platform, labels[platform][-1], *grid[i].tolist(),
                          ", ".join(censored)])
             best = grid[i].min()
             for m, value in zip(models, grid[i]):
@@ -161,7 +166,7 @@ def reduce(results: list[JobResult], options: dict[str, Any]) -> Reduction:
     rows.append(["all", "best at (pairs)", *[wins[m] for m in models], ""])
     table = Table(["platform", "player (attempts)", *models, "censored (model runs)"], rows,
                   float_format=".4g")
-    return Reduction(table, _figure(platforms, cells, models, means, overall))
+    return Reduction(table, _figure(platforms, labels, models, means, cut, overall))
 
 
 def _ranks(values: np.ndarray) -> np.ndarray:
@@ -175,8 +180,10 @@ def _ranks(values: np.ndarray) -> np.ndarray:
     return ranks
 
 
-def _figure(platforms: list[str], cells: dict, models: list[str],
-            means: dict[str, np.ndarray], overall: np.ndarray) -> Any:
+def _figure(platforms: list[str], labels: dict[str, list[str]], models: list[str],
+            means: dict[str, np.ndarray], cut: dict[str, np.ndarray], overall: np.ndarray
+            ) -> Any:
+    """One heat map per platform; a "+" marks a mean with a session cut at its budget."""
     from matplotlib.figure import Figure  # here: the job workers never need matplotlib
 
     figure = Figure(figsize=(2.0 + 0.9 * len(models), 1.2 + 2.4 * len(platforms)),
@@ -184,14 +191,15 @@ def _figure(platforms: list[str], cells: dict, models: list[str],
     axes = figure.subplots(len(platforms), 1, squeeze=False)[:, 0]
     for ax, platform in zip(axes, platforms):
         grid = means[platform]
-        players = [k[1] for k in cells if k[0] == platform]
         image = ax.imshow(np.log10(grid), cmap="viridis_r", aspect="auto")
         for (i, j), value in np.ndenumerate(grid):
-            ax.text(j, i, f"{value:.3g}", ha="center", va="center", fontsize=7,
+            ax.text(j, i, f"{value:.3g}{'+' if cut[platform][i, j] else ''}", ha="center",
+                    va="center", fontsize=7,
                     color="white" if np.log10(value) > np.log10(grid).mean() else "black")
-        ax.set_yticks(range(len(players)), players)
+        ax.set_yticks(range(len(labels[platform])), labels[platform])
         ax.set_xticks(range(len(models)), [m.replace("_", "\n") for m in models], fontsize=7)
-        ax.set_title(f"{platform}: mean trials to success (log colour)", fontsize=9)
+        ax.set_title(f"{platform}: mean trials to success (log colour; +: a restart spent "
+                     "its budget)", fontsize=9)
         figure.colorbar(image, ax=ax, label="log10 trials")
     best = models[int(np.argmin(overall))]
     figure.suptitle(f"[GB12] Table 2 here: best mean rank {best} ({overall.min():.2f})",
