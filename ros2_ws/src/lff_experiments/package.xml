@@ -9,8 +9,10 @@
   <maintainer email="maintainers@lff-robotics.org">LfF maintainers</maintainer>
   <license>Apache-2.0</license>
 
-  <!-- exactly the lff packages the code imports (lff_common: atomic_write; lff_learner: the peg_in_hole sessions); an experiment
-       definition that imports lff_sim_bridge or lff_teach adds it here -->
+  <!-- exactly the lff packages the code imports (lff_common: atomic_write and the bags;
+       lff_learner: the in-process sessions, the PETS sessions and the IRL library;
+       lff_sim_bridge: the tasks of the DMM experiments); an experiment definition that
+       imports lff_teach adds it here -->
   <exec_depend>lff_common</exec_depend>
   <exec_depend>lff_learner</exec_depend>
   <exec_depend>lff_sim_bridge</exec_depend>
