@@ -146,9 +146,9 @@ class DdsParameterWorld:
                 (TRIAL_OUTCOME_TOPIC, TRIAL_OUTCOME_TYPE, QOS_LATCHED)):
             recorder.add_topic(topic, msgtype, qos=qos)
         stream = ControllerStream(io, task, self.period)
+        io.record(recorder, 2**63 - 1)
         with io.lock:
             io.outcomes.pop(trial_id, None)
-            io.recorder, io.recorded_until, io.record_from = recorder, None, 2**63 - 1
             io.controller = stream
         try:
             reset = io.call(io.reset, ResetSim.Request(
@@ -192,8 +192,7 @@ class DdsParameterWorld:
     def _release(self) -> None:
         with self.io.lock:
             self.io.controller = None
-            self.io.recorder = None
-            self.io.record_from = 0
+        self.io.record(None)
 
     def recover(self) -> None:
         """After a lost trial: nothing runs on its own here; wait for the sim to be back

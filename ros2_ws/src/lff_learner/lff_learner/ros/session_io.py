@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
+import numpy as np
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
@@ -63,8 +64,10 @@ class SessionIo:
         """Called (under ``lock``) with (stamp [ns], the raw state) for every state while a
         parameter-space trial's controller answers them (:mod:`lff_learner.ros.parameter_world`)."""
         self.record_from = 0
-        """States stamped earlier [ns] are not recorded (a parameter-space trial's bag starts
-        at its start state)."""
+        """States stamped earlier [ns] are not recorded: a trial's bag starts at its start
+        state (the reset's stamp), whatever of the trial before is still on its way here."""
+        self.recorded_stamps: list[int] = []
+        """The stamps [ns] of the states recorded since the recorder was set, in order."""
         n = self.node
         n.create_subscription(JointState, config.state_topic, self._on_state,
                               profile(interfaces.RECORD), raw=True)
@@ -101,13 +104,36 @@ class SessionIo:
         t = 1e-9 * stamp
         with self.lock:
             self.sim_time = t
-            # A lockstep sim waiting for its first command publishes its state again.
-            if self.recorder is not None and t != self.recorded_until and \
-                    stamp >= self.record_from:
+            # A lockstep sim waiting for its first command publishes its state again, and a
+            # late state of the trial before can arrive after the reset: stamps only go on.
+            if self.recorder is not None and stamp >= self.record_from and \
+                    (self.recorded_until is None or t > self.recorded_until):
                 self.recorder.write(JOINT_STATES_TOPIC, stamp, data)
                 self.recorded_until = t
+                self.recorded_stamps.append(stamp)
             if self.controller is not None:
                 self.controller(stamp, data)
+
+    def record(self, recorder: BagRecorder | None, record_from: int = 0) -> None:
+        """Record the states stamped from ``record_from`` [ns] on into ``recorder`` (None:
+        stop recording)."""
+        with self.lock:
+            self.recorder, self.recorded_until = recorder, None
+            self.record_from, self.recorded_stamps = record_from, []
+
+    def recording_gap(self, until: float) -> str:
+        """Why the states recorded up to ``until`` [s] are not every state the sim published
+        (a stamp step longer than 1.5 of the shortest: best-effort delivery lost some under
+        load), or "" when none is missing."""
+        with self.lock:
+            stamps = np.array(self.recorded_stamps, dtype=np.int64)
+        steps = np.diff(stamps[stamps <= _ns(until)])
+        if steps.size == 0 or steps.max() <= 1.5 * steps.min():
+            return ""
+        lost = int(np.sum(np.round(steps / steps.min()) - 1))
+        return (f"the recording lost {lost} joint state(s) before the verdict (a gap of "
+                f"{1e-6 * steps.max():.1f} ms between stamps, {1e-6 * steps.min():.1f} ms apart "
+                "otherwise)")
 
     def _on_command(self, data: bytes) -> None:
         with self.lock:
@@ -294,12 +320,15 @@ class DdsWorld:
         recorder.add_topic(TRIAL_OUTCOME_TOPIC, TRIAL_OUTCOME_TYPE, qos=QOS_LATCHED)
         try:
             outcome, summary, reason = self._stream(trial_id, model.max_trial_duration,
-                                                    recorder)
+                                                    recorder, _stamp_ns(reset.stamp))
         except BaseException:
-            with io.lock:
-                io.recorder = None
+            io.record(None)
             recorder.abort()
             raise
+        gap = io.recording_gap(_seconds(outcome.header.stamp))
+        if gap:
+            recorder.abort()
+            raise TrialLost(f"trial {trial_id}: {gap}")
         verdict = Verdict(success=outcome.success, failure_mode=outcome.failure_mode,
                           reward=outcome.reward, note=outcome.note,
                           duration=_seconds(outcome.duration),
@@ -307,8 +336,8 @@ class DdsWorld:
                           robot=self.robot or outcome.robot or "unknown")
         return DdsTrialRun(verdict, stream_summary(summary), reason, recorder, io, self.publish)
 
-    def _stream(self, trial_id: int, max_duration: float, recorder: BagRecorder
-                ) -> tuple[TrialOutcome, TrialSummary, str]:
+    def _stream(self, trial_id: int, max_duration: float, recorder: BagRecorder,
+                start_ns: int) -> tuple[TrialOutcome, TrialSummary, str]:
         """Stream one trial and wait for its outcome; the recorder stays open.
 
         The learner ends its own stream by the end rule, in the states' time, so a lockstep
@@ -316,7 +345,7 @@ class DdsWorld:
         io = self.io
         with io.lock:
             io.outcomes.pop(trial_id, None)
-            io.recorder, io.recorded_until = recorder, None
+        io.record(recorder, start_ns)
         io.summary = None
         io.wake.clear()
         started = io.call(io.start_trial, Trigger.Request())
@@ -443,6 +472,10 @@ def _set_duration(msg: TrialOutcome, seconds: float) -> None:
 
 def _ns(seconds: float) -> int:
     return int(round(seconds * 1e9))
+
+
+def _stamp_ns(stamp: Any) -> int:
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
 
 
 def _seconds(duration: Any) -> float:
