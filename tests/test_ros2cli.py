@@ -344,7 +344,10 @@ def test_interface_show_service_has_request_and_response():
 def test_interface_show_action_has_goal_result_and_feedback():
     lines = show("lff_msgs/action/RunSession", "--no-comments")
     assert lines.count("---") == 2
-    assert lines[0] == "string task" and lines[-1] == "string stop_reason"
+    feedback = lines[len(lines) - 1 - lines[::-1].index("---") + 1:]
+    assert lines[0] == "string task"
+    assert feedback[0] == "uint32 trial_id" and feedback[-2:] == ["string stop_reason",
+                                                                 "float64[] parameters"]
 
 
 @pytest.mark.parametrize("name", ["no_such_pkg/msg/Thing", "lff_msgs/msg/NoSuchThing",

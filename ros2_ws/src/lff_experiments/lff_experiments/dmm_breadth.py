@@ -89,11 +89,13 @@ def run_job(params: dict, rng_seed: np.random.SeedSequence) -> dict:
     -------
     dict
         ``positions`` and ``velocities``: per trajectory, one joint's values every 10th step;
-        ``breadth`` [rad/s], ``peak_limit_fraction``, ``region`` [rad] (lower, upper)
+        ``breadth`` [rad/s], ``peak_limit_fraction``, ``region`` [rad] (lower, upper),
+        ``stalled``: trajectories that never moved (not merged)
     """
     import logging
 
     from lff_learner.inprocess import learner_config
+    from lff_learner.model import STILL_SPEED
     from lff_learner.server import ModelServer
     from lff_sim_bridge.task import get_task
 
@@ -110,7 +112,7 @@ def run_job(params: dict, rng_seed: np.random.SeedSequence) -> dict:
     start = np.array([task.start_position])
     dt = model.dt
     limit = float(model.limits.velocity[0])
-    positions, velocities = [], []
+    positions, velocities, stalled = [], [], 0
     for i in range(params["trajectories"]):
         if method in ("map", "min"):
             policy = _GridExtremum(model, method == "map", limit)
@@ -119,6 +121,11 @@ def run_job(params: dict, rng_seed: np.random.SeedSequence) -> dict:
         x, v = _generate(model, policy, start, dt)
         positions.append(x[:, 0])
         velocities.append(v[:, 0])
+        if np.count_nonzero(np.linalg.norm(np.diff(x, axis=0), axis=1) >= STILL_SPEED * dt) < 2:
+            # never moved (MAP at a state of rest): nothing to merge, as in a session; the
+            # next trajectory starts from the same model
+            stalled += 1
+            continue
         model = model.update(x, dt, random_state=int(seeds[2 * i + 1]))
     region = model.region[0]
     edges = np.linspace(region[0], region[1], BINS + 1)
@@ -133,6 +140,7 @@ def run_job(params: dict, rng_seed: np.random.SeedSequence) -> dict:
             "velocities": [v[::10].tolist() for v in velocities],
             "breadth": float(np.mean(ranges)) if ranges else 0.0,
             "peak_limit_fraction": max(float(np.abs(v).max()) for v in velocities) / limit,
+            "stalled": stalled,
             "region": [float(region[0]), float(region[1])]}
 
 
@@ -168,7 +176,8 @@ def reduce(results: list[JobResult], options: dict[str, Any]) -> Reduction:
         dmm = by.get((task, "dmm"))
         ratio = breadth / float(np.mean([i["breadth"] for i in dmm])) if dmm else None
         rows.append([task, method, len(items), breadth, ratio,
-                     max(i["peak_limit_fraction"] for i in items)])
+                     max(i["peak_limit_fraction"] for i in items),
+                     sum(i["stalled"] for i in items), sum(len(i["positions"]) for i in items)])
     firsts = {}
     for r in results:
         p = r.job.params
@@ -196,7 +205,8 @@ def reduce(results: list[JobResult], options: dict[str, Any]) -> Reduction:
             ax.set_xlabel("position [rad]", fontsize="small")
         axes[row, 0].set_ylabel("velocity [rad/s]")
     table = Table(["task", "method", "sets x seeds", "breadth [rad/s]", "breadth / DMM's",
-                   "largest |velocity| / limit"], rows, float_format=".3g")
+                   "largest |velocity| / limit", "never moved", "trajectories"], rows,
+                  float_format=".3g")
     return Reduction(table, figure)
 
 

@@ -168,7 +168,7 @@ def reduce(results: list[JobResult], options: dict[str, Any]) -> Reduction:
     table = Table(["task", "method", "reward", "sets", "sessions", "successes",
                    "of them left the region", "sets solved",
                    "trials to success", "median (failure = budget + 1)",
-                   "largest |command| / limit", "largest excursion [rad]",
+                   "largest asked |v| / limit (sent <= 1)", "largest excursion [rad]",
                    "trials left region", "trials", "paper (DMM)"], rows, float_format=".3g")
     return Reduction(table, figure)
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from os import PathLike
 from pathlib import Path
-from typing import Sequence
+from typing import Any, Sequence
 
 import matplotlib
 
@@ -71,6 +71,12 @@ def plot_session(demo_bags: Sequence[str | PathLike[str]], trials: Sequence[Tria
         ax.set_ylabel(f"{joints[j]} velocity [rad/s]")
         ax.grid(alpha=0.3)
     axes[0][0].legend(loc="best", fontsize=8)
+    return save_session_figure(fig, path, trials, title)
+
+
+def save_session_figure(fig: Any, path: str | PathLike[str], trials: Sequence[TrialRecord],
+                        title: str) -> Path:
+    """Title a session's figure with its outcome and write it as a PNG at ``path``."""
     outcome = next((f"success at trial {r.trial_id}" for r in trials if r.success),
                    f"no success in {len(trials)} trials")
     fig.suptitle(f"{title}: {outcome}" if title else outcome)

@@ -141,7 +141,7 @@ def trial_parameters_message(parameters: TrialParametersData) -> Any:
     if not isinstance(parameters, TrialParametersData):
         raise ValueError(f"parameters must be a TrialParametersData, got "
                          f"{type(parameters).__name__}")
-    return _type(TRIAL_PARAMETERS_TYPE)(
+    return message_type(TRIAL_PARAMETERS_TYPE)(
         header=header_message(parameters.stamp), trial_id=parameters.trial_id,
         task=parameters.task, names=list(parameters.names),
         values=np.array(parameters.values, dtype=np.float64), source=parameters.source,

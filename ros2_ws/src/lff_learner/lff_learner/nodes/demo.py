@@ -5,7 +5,8 @@ manager a ``~/run_session`` goal, prints one line per trial, and ends with the r
 session's bags are and a PNG of the demonstrations and trials in state-velocity space. Every
 process it started is stopped when it ends, also on Ctrl-C (which cancels the session first).
 
-    ros2 run lff_learner demo                                  # WAM FlipUp, DMM, auto labels
+    ros2 run lff_learner demo                                  # WAM FlipUp, Balanced Mean
+    ros2 run lff_learner demo --method dmm                     # the DMM of [GB12]
     ros2 run lff_learner demo --task basket --method balanced --seed 3
     ros2 run lff_learner demo --labels human                   # you label each trial here
     ros2 run lff_learner demo --realtime                       # the sim at wall-clock rate
@@ -55,8 +56,10 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--task", default="flipup", choices=[*task_names(), "grasp"],
                     help="task scene (default: flipup); grasp: the Baxter grasp of --object")
-    ap.add_argument("--method", default="dmm", choices=(*SESSION_METHODS, "pets", "birlf"),
-                    help="dmm (Donut Mixture Model), mean (GMR baseline), balanced, "
+    ap.add_argument("--method", default="balanced",
+                    choices=(*SESSION_METHODS, "pets", "birlf"),
+                    help="balanced (Balanced Mean, the default: the most reliable on the "
+                    "shipped sets), dmm (Donut Mixture Model), mean (GMR baseline), "
                     "multidonut (parameter space, the golf tasks), pets (peg_in_hole: PC-GMM "
                     "reference + PETS, [HDM20]) or birlf (with --task grasp, [XLZ19])")
     ap.add_argument("--model", default="last", choices=MODEL_NAMES,

@@ -17,6 +17,7 @@ import numpy as np  # noqa: E402
 
 from lff_sim_bridge.parameter_task import ParameterSpace  # noqa: E402
 
+from ..plotting import save_session_figure  # noqa: E402
 from ..session import TrialRecord  # noqa: E402
 from .attempts import read_attempts  # noqa: E402
 
@@ -71,12 +72,4 @@ def plot_parameter_session(attempt_bags: Sequence[str | PathLike[str]], task: st
     for ax in axes.ravel()[len(pairs):]:
         ax.axis("off")
     axes[0][0].legend(loc="best", fontsize=7)
-    outcome = next((f"success at trial {r.trial_id}" for r in trials if r.success),
-                   f"no success in {len(trials)} trials")
-    fig.suptitle(f"{title}: {outcome}" if title else outcome)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
+    return save_session_figure(fig, path, trials, title)
