@@ -197,6 +197,29 @@ def ros():
     harness.shutdown()
 
 
+@pytest.fixture(autouse=True)
+def _release_harness_entities(request):
+    """Destroy the subscriptions, publishers and clients a test made on the session's harness
+    node. A subscription left behind keeps receiving: one on /joint_states alone takes every
+    lockstep state of every later test's sim (thousands a second) on the harness's single
+    executor thread, which then answers later tests' calls and messages late or not at all."""
+    if "ros" not in request.fixturenames:
+        yield
+        return
+    node = request.getfixturevalue("ros").node
+    before = {id(e) for e in (*node.subscriptions, *node.publishers, *node.clients)}
+    yield
+    for entity in list(node.subscriptions):
+        if id(entity) not in before:
+            node.destroy_subscription(entity)
+    for entity in list(node.publishers):
+        if id(entity) not in before:
+            node.destroy_publisher(entity)
+    for entity in list(node.clients):
+        if id(entity) not in before:
+            node.destroy_client(entity)
+
+
 @pytest.fixture
 def launch(ros, request, tmp_path):
     launcher = Launcher(ros, tmp_path / "logs")
