@@ -70,5 +70,5 @@ def record_device_demonstration(kind: str, seed: int, output_dir: str | Path, *,
         return stopped, outcome
     reply = session.label(success=outcome.success, failure_mode=(
         "" if outcome.success else kind if kind != "success" else outcome.failure_mode),
-        note=f"{stopped.message}; the sim: {outcome.note}", now=DURATION)
+        note=f"the sim: {outcome.note}", now=DURATION)  # no paths: the bag is shipped
     return reply, outcome
