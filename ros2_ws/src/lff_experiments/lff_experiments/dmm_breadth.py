@@ -95,7 +95,7 @@ def run_job(params: dict, rng_seed: np.random.SeedSequence) -> dict:
     import logging
 
     from lff_learner.inprocess import learner_config
-    from lff_learner.model import STILL_SPEED
+    from lff_learner.dataset import NoMotion
     from lff_learner.server import ModelServer
     from lff_sim_bridge.task import get_task
 
@@ -121,12 +121,12 @@ def run_job(params: dict, rng_seed: np.random.SeedSequence) -> dict:
         x, v = _generate(model, policy, start, dt)
         positions.append(x[:, 0])
         velocities.append(v[:, 0])
-        if np.count_nonzero(np.linalg.norm(np.diff(x, axis=0), axis=1) >= STILL_SPEED * dt) < 2:
+        try:
+            model = model.update(x, dt, random_state=int(seeds[2 * i + 1]))
+        except NoMotion:
             # never moved (MAP at a state of rest): nothing to merge, as in a session; the
             # next trajectory starts from the same model
             stalled += 1
-            continue
-        model = model.update(x, dt, random_state=int(seeds[2 * i + 1]))
     region = model.region[0]
     edges = np.linspace(region[0], region[1], BINS + 1)
     ranges = []

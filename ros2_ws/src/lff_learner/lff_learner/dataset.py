@@ -134,6 +134,10 @@ def smooth_positions(positions: np.ndarray, stamps: np.ndarray, width: float) ->
     return smoothed
 
 
+class NoMotion(ValueError):
+    """A trajectory that never moves faster than the rest speed: nothing to learn from it."""
+
+
 def trajectory_points(positions: object, stamps_or_dt: object, *, smoothing: float = SMOOTHING,
                       rest_speed: float = REST_SPEED,
                       name: str = "trajectory") -> tuple[np.ndarray, float]:
@@ -162,7 +166,7 @@ def trajectory_points(positions: object, stamps_or_dt: object, *, smoothing: flo
     velocities = np.diff(smoothed, axis=0) / np.diff(stamps)[:, None]
     moving = np.flatnonzero(np.linalg.norm(velocities, axis=1) >= rest_speed)
     if len(moving) < 2:
-        raise ValueError(f"{name} never moves faster than rest_speed={rest_speed:g} rad/s for two "
+        raise NoMotion(f"{name} never moves faster than rest_speed={rest_speed:g} rad/s for two "
                          "samples: a constant signal carries no motion to learn")
     first, last = int(moving[0]), int(moving[-1])
     points = np.hstack([smoothed[first:last + 1], velocities[first:last + 1]])
