@@ -260,26 +260,23 @@ class ReplyMatcher:
 
     def match(self, reply: np.ndarray, latest: int) -> int:
         """The index of the state ``reply`` answers, at most ``latest`` (-1: none left)."""
-        import copy
-
+        warm = self.policy.warm_start
         best = (math.inf, -1, None)
         for i in range(self.next, min(self.next + MATCH_WINDOW, latest + 1)):
-            # a copy per try: the policy keeps the last search for its warm start (it rebinds
-            # that memory, so a shallow copy keeps the matched one intact)
-            policy = copy.copy(self.policy)
-            velocity, _ = policy.velocity(self.states[i % len(self.states)], self.previous)
+            self.policy.resume(warm)
+            velocity, _ = self.policy.velocity(self.states[i % len(self.states)], self.previous)
             command, _ = self.envelope.bound(velocity)
             error = float(np.max(np.abs(command - reply) / (1e-12 + np.abs(reply))))
-            if error <= MATCH_RTOL:
-                best = (error, i, policy)
-                break
             if error < best[0]:
-                best = (error, i, policy)
-        error, i, policy = best
+                best = (error, i, self.policy.warm_start)
+            if error <= MATCH_RTOL:
+                break
+        error, i, matched = best
+        self.policy.resume(matched if i >= 0 else warm)
         if i < 0:
             return -1
         self.approximate += error > MATCH_RTOL
-        self.policy, self.previous, self.next = policy, reply.copy(), i + 1
+        self.previous, self.next = reply.copy(), i + 1
         return i
 
 

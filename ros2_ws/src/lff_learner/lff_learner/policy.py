@@ -296,7 +296,8 @@ class DonutPolicy:
     the state moves), with BFGS's last estimate of the curvature; otherwise from ``previous``
     itself. Either way it is a local ascent in the basin of the previous answer, so the memory
     only saves iterations. A policy serves one trajectory at a time: create one per concurrent
-    trajectory.
+    trajectory, or save its :attr:`warm_start` and :meth:`resume` it to try the next state of a
+    trajectory more than once.
     """
 
     def __init__(self, field: VelocityField, options: PolicyOptions | None = None,
@@ -337,6 +338,17 @@ class DonutPolicy:
         # A copy: the caller may change the returned array before passing it back.
         self._memory = (velocity.copy(), answer, own, found.inverse_hessian[best])
         return velocity, PolicyInfo(field.to_physical(query.mean), query.eps, found.iterations)
+
+    @property
+    def warm_start(self) -> object:
+        """The memory of the last answer the next call may warm-start from (opaque; None before
+        the first call), for :meth:`resume`."""
+        return self._memory
+
+    def resume(self, warm_start: object) -> None:
+        """Go on from a saved :attr:`warm_start`, as if the last call had been the one that left
+        it (None: as if no call had been made)."""
+        self._memory = warm_start  # type: ignore[assignment]
 
     def maximize(self, state: object, starts: object) -> DonutSearch:
         """Ascend P_DMM(v | state) from chosen fresh starts, with this policy's optimiser, Start

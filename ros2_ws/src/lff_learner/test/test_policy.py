@@ -244,6 +244,32 @@ def test_warm_start_from_a_foreign_previous_still_ascends_locally():
     assert foreign[0] < -1.0 < 1.0 < first[0]
 
 
+def test_a_resumed_warm_start_repeats_the_trajectory_it_was_saved_from():
+    """Trying a trajectory's next state more than once (what the latency bench does to find
+    which state a reply answered): resuming the saved warm start gives each try the answer an
+    untouched policy gives; resuming None is a policy that never answered."""
+    field, _ = one_component_field()
+    states = np.array([[1.5], [1.55], [1.6]])
+    straight = DonutPolicy(field)
+    answers = [straight.velocity(states[0])[0]]
+    for state in states[1:]:
+        answers.append(straight.velocity(state, answers[-1])[0])
+
+    tried = DonutPolicy(field)
+    first = tried.velocity(states[0])[0]
+    saved = tried.warm_start
+    assert saved is not None
+    tried.velocity(states[2], first)                       # a wrong guess of the next state
+    tried.resume(saved)
+    second = tried.velocity(states[1], first)[0]
+    assert np.array_equal(second, answers[1])
+    assert np.array_equal(tried.velocity(states[2], second)[0], answers[2])
+    tried.resume(None)                  # forgets its own answer: `second` is taken as given
+    assert tried.warm_start is None
+    assert np.array_equal(tried.velocity(states[2], second)[0],
+                          DonutPolicy(field).velocity(states[2], second)[0])
+
+
 def test_an_answer_changed_by_the_caller_is_taken_as_given():
     policy = DonutPolicy(two_mode_field())
     state = np.array([0.0])
