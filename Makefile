@@ -7,6 +7,9 @@ PYTHON ?= python3
 ARGS ?=
 # Extra arguments for pytest, e.g. make test PYTEST_ARGS="-k bags -x"
 PYTEST_ARGS ?=
+# Test processes (pytest-xdist), each file's tests in one of them and each with a ROS domain
+# of its own; TEST_WORKERS=0 runs the suite in this process alone
+TEST_WORKERS ?= 2
 
 .PHONY: setup test demo bench lock clean
 
@@ -14,7 +17,7 @@ setup:
 	@$(PYTHON) tools/bootstrap.py
 
 test: setup
-	@source env.sh && python -m pytest $(PYTEST_ARGS)
+	@source env.sh && python -m pytest -n $(TEST_WORKERS) --dist loadfile $(PYTEST_ARGS)
 
 demo: setup
 	@source env.sh && ros2 run lff_learner demo $(ARGS)
