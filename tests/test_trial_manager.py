@@ -22,9 +22,10 @@ from lff_learner.server import fit_from_bags, merge_trial
 from lff_learner.session import SessionDirectory, read_trial, update_reward
 
 
-def start_nodes(launch, session_dir, method="dmm", seed=1):
+def start_nodes(launch, session_dir, method="dmm", seed=1, lockstep_timeout=0.2):
     launch.run("lff_sim_bridge", "sim", name="sim", wait_node="sim_bridge",
-               params={"robot": "wam", "task": "flipup", "seed": seed})
+               params={"robot": "wam", "task": "flipup", "seed": seed,
+                       "lockstep_timeout": lockstep_timeout})
     launch.run("lff_learner", "learner", name="learner", wait_node="learner",
                params={"method": method, "seed": seed,
                        "model_dir": str(SessionDirectory(session_dir).model_dir)})
@@ -168,7 +169,9 @@ def query_load(ros, stop):
 @pytest.mark.parametrize("seed", [5])
 def test_auto_labelled_dmm_session_is_the_in_process_session(ros, session_client, launch,
                                                              tmp_path, flipup_demo_bags, seed):
-    start_nodes(launch, tmp_path / "s", method="dmm", seed=seed)
+    # lockstep_timeout 2 s: a learner stalled by a loaded machine must not let the sim free-run
+    # inside a trial (it did for 0.1 s at 0.2 s, and the trials differed from in process)
+    start_nodes(launch, tmp_path / "s", method="dmm", seed=seed, lockstep_timeout=2.0)
     session = session_client()
     assert session.send(**dict(goal(flipup_demo_bags, tmp_path / "s", max_trials=4),
                                seed=seed)).accepted
@@ -209,7 +212,7 @@ def test_power_session_over_dds_is_power_in_process(ros, session_client, launch,
     one by one: over DDS under load the sim's lockstep can take an extra command at a trial's
     start (the sim bridge's caveat), and PoWER, unlike the DMM's near-identical slow trials,
     turns that difference into different rewards."""
-    start_nodes(launch, tmp_path / "s", method="power", seed=1)
+    start_nodes(launch, tmp_path / "s", method="power", seed=1, lockstep_timeout=2.0)
     session = session_client()
     assert session.send(**goal(flipup_demo_bags, tmp_path / "s", max_trials=3,
                                method="power", reward_mode=True)).accepted
