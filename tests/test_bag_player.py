@@ -2,8 +2,8 @@
 bad bags, and ``ros2 bag play`` through the stand-in.
 
 The messages are taken by a node of this file spun by its own single-threaded executor, and
-their arrival is the middleware's reception time, so the test's own executor cannot blur the
-player's timing.
+timed by their source timestamp (when the player wrote each one), so neither the test's executor
+nor the middleware's receiving thread on a loaded machine can blur the player's timing.
 """
 import itertools
 import os
@@ -49,16 +49,18 @@ def bag(tmp_path_factory):
 
 
 class Listener:
-    """Messages on one topic with their reception times [ns]."""
+    """Messages on one topic with the times the publisher wrote them [ns]."""
 
     def __init__(self, node, msg_type, topic, qos):
-        self.received = []  # (reception time [ns], message)
+        # (the sample's source timestamp [ns], message): when the player wrote it, so the
+        # timing checks measure the player, not this process's scheduling on a loaded machine
+        self.received = []
         self._cond = threading.Condition()
         self.sub = node.create_subscription(msg_type, topic, self._take, qos)
 
     def _take(self, msg, info):
         with self._cond:
-            self.received.append((info["received_timestamp"], msg))
+            self.received.append((info["source_timestamp"], msg))
             self._cond.notify_all()
 
     def wait_for(self, count, timeout=20.0):
@@ -105,8 +107,8 @@ def stamp_seconds(msg):
 
 
 def check_timing(received, rate, first=0):
-    """``received`` (reception time [ns], message) are the samples from ``first`` on, every one,
-    in order, on the bag's schedule scaled by ``rate``."""
+    """``received`` (write time [ns], message) are the samples from ``first`` on, every one,
+    in order, written on the bag's schedule scaled by ``rate``."""
     arrivals = np.array([t for t, _ in received], dtype=np.int64)
     stamps = np.array([stamp_seconds(m) for _, m in received])
     np.testing.assert_allclose(stamps, T0 + np.arange(first, SAMPLES) / RATE_HZ, atol=1e-6)
