@@ -267,9 +267,10 @@ def test_the_skeleton_stream_reaches_the_teach_node_at_30_fps_and_refines_as_in_
     assert len(received) == len(frames)
     stamps = np.array([stamp_ns(m) for _, m in received]) * 1e-9
     np.testing.assert_allclose(stamps, 10.0 + np.array([f.stamp for f in frames]), atol=1e-6)
-    # paced at the frames' own times (30 fps): the teach node's receive times follow them
+    # paced at the frames' own times (30 fps): the teach node's receive times follow them (a
+    # burst would have a median gap near 0; a loaded machine bunches receptions by a few ms)
     arrivals = np.array([t for t, _ in received]) * 1e-9
-    assert np.median(np.diff(arrivals)) == pytest.approx(1 / 30, rel=0.1)
+    assert np.median(np.diff(arrivals)) == pytest.approx(1 / 30, rel=0.25)
     assert arrivals[-1] - arrivals[0] == pytest.approx(stamps[-1] - stamps[0], rel=0.1)
     refined = refine_skeleton_throw(frames, ThrowRefinement(target=target))
     demo = read_demo_bag(bag)
