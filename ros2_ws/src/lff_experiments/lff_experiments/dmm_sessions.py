@@ -145,7 +145,9 @@ def reduce(results: list[JobResult], options: dict[str, Any]) -> Reduction:
     tasks = list(dict.fromkeys(k[0] for k in groups))
     figure = Figure(figsize=(6.4, 2.8 * len(tasks)), layout="constrained")
     axes = figure.subplots(len(tasks), 1, squeeze=False)[:, 0]
-    styles = {}
+    # one column offset and colour per method and reward, the same in every task's panel
+    series = list(dict.fromkeys(f"{k[1]}, reward {'on' if k[2] else 'off'}" for k in groups))
+    colors = {label: f"C{i % 10}" for i, label in enumerate(series)}
     for (task, method, reward), items in groups.items():
         budget = items[0].job.params["budget"]
         firsts = [i.result["first_success"] for i in items]
@@ -168,11 +170,10 @@ def reduce(results: list[JobResult], options: dict[str, Any]) -> Reduction:
         ax = axes[tasks.index(task)]
         names = list(by_set)
         label = f"{method}, reward {'on' if reward else 'off'}"
-        offset = (len(styles) % 6 - 2.5) * 0.12
-        line = ax.plot([names.index(i.job.params["set"]) + offset for i in items], counted,
-                       "o", ms=3.5, label=label if label not in styles else None,
-                       color=styles.get(label))[0]
-        styles.setdefault(label, line.get_color())
+        offset = (series.index(label) - (len(series) - 1) / 2) * min(0.12, 0.8 / len(series))
+        ax.plot([names.index(i.job.params["set"]) + offset for i in items], counted, "o",
+                ms=3.5, label=label, color=colors[label])
+        ax.set_xlim(-0.5, len(names) - 0.5)
         ax.set_xticks(range(len(names)), names, rotation=45, fontsize="small")
         ax.axhline(budget + 1, color="0.6", lw=0.8, ls=":")
         ax.set_ylabel("trials to success")
