@@ -70,8 +70,15 @@ SENSOR_DATA = Qos(reliable=False, depth=5)
 """rclpy's sensor-data profile: the 500 Hz control loop's states and commands, where a late
 sample is worth nothing."""
 STREAM = Qos(reliable=True, depth=10)
-"""What publishers of /joint_states and /clock offer: reliable, so a reliable recorder hears them
-and sensor-data subscribers match as well."""
+"""What publishers of /clock offer (and the offered QoS a bag records by default): reliable, so
+a reliable recorder hears them and sensor-data subscribers match as well."""
+STATE_STREAM = Qos(reliable=True, depth=500)
+"""What the sim offers on its per-period streams, /joint_states and /lff/tracked_pose: reliable,
+with a history of 1 s at the 500 Hz control rate (0.17 s at ~3000 lockstep states/s). A
+reliable keep-last writer resends a sample a reader missed only while the sample is still in
+its history: at depth 10 (20 ms) a recorder stalled by a loaded machine lost states all the
+same (the teach node 50 of a take's 1294). Keep-last never makes the writer wait for a slow
+reader, so the deeper history does not slow the sim's loop."""
 LATCHED = Qos(reliable=True, depth=1, latched=True)
 """The last value for late subscribers: model status, trial summaries, outcomes, labels."""
 RECORD = Qos(reliable=False, depth=2000)
@@ -79,7 +86,9 @@ RECORD = Qos(reliable=False, depth=2000)
 compressed takes milliseconds against ~3000 lockstep states/s); best effort, so every
 publisher matches."""
 TEACH_STREAM = Qos(reliable=False, depth=1000)
-"""The teach node's recording subscription: 2 s at 500 Hz."""
+"""The teach node's recording subscriptions: 2 s at 500 Hz, for a stalled executor (a bag being
+closed or relabelled); best effort until the publishers are known, reliable when they all
+offer it (:func:`lff_common.ros.qos.recording_qos`)."""
 EVENTS = Qos(reliable=True, depth=10)
 """Ordinary reliable events (labelled trial outcomes, views)."""
 

@@ -69,10 +69,10 @@ class SimBridgeNode(Node):
         self._pose = PoseStamped()
         self._pose.header.frame_id = "world"
         self._pose_pub = self.create_publisher(PoseStamped, interfaces.TRACKED_POSE,
-                                               profile(interfaces.STREAM))
+                                               profile(interfaces.STATE_STREAM))
         self._clock = Clock()
         self._state_pub = self.create_publisher(JointState, interfaces.JOINT_STATES,
-                                                profile(interfaces.STREAM))
+                                                profile(interfaces.STATE_STREAM))
         self._clock_pub = (self.create_publisher(Clock, interfaces.CLOCK, profile(interfaces.STREAM))
                            if config.publish_clock else None)
         self._outcome_pub = self.create_publisher(TrialOutcome, interfaces.TRIAL_OUTCOME,
