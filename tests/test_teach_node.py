@@ -17,6 +17,7 @@ import pytest
 from geometry_msgs.msg import Point
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
+from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
 from lff_common.processes import ros2_run
@@ -49,10 +50,10 @@ def position(k, column):
 
 class StatePublisher:
     """JointState of JOINTS at STATE_RATE in a thread; sample k carries position(k, j) and the
-    stamp k / STATE_RATE."""
+    stamp k / STATE_RATE. ``qos``: the publisher's (reliable by default)."""
 
-    def __init__(self, ros, topic):
-        self.pub = ros.publisher(JointState, topic, 10, wait_for_subscribers=1)
+    def __init__(self, ros, topic, qos=10):
+        self.pub = ros.publisher(JointState, topic, qos, wait_for_subscribers=1)
         self.count = 0
         self._cond = threading.Condition()
         self._stop = threading.Event()
@@ -91,8 +92,8 @@ class StatePublisher:
 def states(ros):
     publishers = []
 
-    def start(topic):
-        publisher = StatePublisher(ros, topic)
+    def start(topic, qos=10):
+        publisher = StatePublisher(ros, topic, qos)
         publishers.append(publisher)
         return publisher
     yield start
@@ -212,6 +213,41 @@ def test_kinesthetic_take_round_trip_and_relabel(ros, launch, states, tmp_path):
     bad = teach.label(success=True, failure_mode="too_much")
     assert not bad.ok and "failure_mode" in bad.message
     assert read_demo_bag(path).info == info
+
+
+def subscription_reliabilities(ros, teach):
+    """The reliability of each subscription the teach node has on its state topic, as the
+    test's node sees the graph."""
+    return [info.qos_profile.reliability
+            for info in ros.node.get_subscriptions_info_by_topic(teach.topic)
+            if info.node_name == teach.name]
+
+
+@pytest.mark.parametrize("reliability, why", [
+    (ReliabilityPolicy.RELIABLE, "reliable: 1 publisher, all reliable"),
+    (ReliabilityPolicy.BEST_EFFORT, "best effort: 1 publisher, 1 best effort")],
+    ids=["reliable", "best_effort"])
+def test_a_take_is_recorded_reliably_when_every_publisher_offers_it(ros, launch, states,
+                                                                    tmp_path, reliability, why):
+    teach = Teach(ros, launch, tmp_path, task="flipup")  # started before its publisher
+    publisher = states(teach.topic, QoSProfile(depth=10, reliability=reliability))
+    start = teach.start()
+    assert start.ok, start.message
+    # The graph shows the teach node's subscription as made anew once discovery brings it here.
+    ros.wait_until(lambda: subscription_reliabilities(ros, teach) == [reliability], 20.0,
+                   f"the teach node's one {reliability.name} subscription on {teach.topic}")
+    ros.wait_until(lambda: f"recording {teach.topic} {why}" in teach.proc.log_text(), 20.0,
+                   f"the teach node's log line on its choice ({why})")
+    publisher.wait_more(150)
+    reply = teach.stop()
+    assert reply.ok, reply.message
+    if reliability == ReliabilityPolicy.RELIABLE:
+        check_recorded_states(reply.bag_path, reply.samples, JOINTS)
+    else:  # best effort may lose a sample under load: what is there is what was published
+        stamps, positions = read_demo_bag(reply.bag_path).select(JOINTS)
+        k = sample_indices(stamps)
+        assert len(k) == reply.samples >= 100 and np.all(np.diff(k) >= 1)
+        np.testing.assert_allclose(positions, [[position(i, c) for c in range(3)] for i in k])
 
 
 def teach_ctl(node, *args):

@@ -4,11 +4,21 @@ Node ``teach``; parameters in config/teach.yaml. Services ``~/start`` (lff_msgs/
 ``~/stop`` (StopDemo) and ``~/label`` (LabelDemo); ``teach_ctl`` calls them from the shell and
 ``interactive:=true`` reads commands from stdin (:mod:`lff_teach.teach_prompt`).
 
-- kinesthetic: subscribes ``state_topic`` (sensor_msgs/JointState, raw CDR, best effort so any
-  publisher matches, depth 1000: 2 s at 500 Hz) and records every message byte for byte.
+- kinesthetic: subscribes ``state_topic`` (sensor_msgs/JointState, raw CDR, depth 1000: 2 s at
+  500 Hz) and records every message byte for byte.
 - skeleton: subscribes ``skeleton_topic`` (lff_msgs/Skeleton), publishes each usable frame
   mapped to NAO right-arm joints on ``view_topic`` (JointState), and records raw frames, mapped
   angles and, at stop, the refined RShoulderPitch throw.
+
+The recording subscriptions (``state_topic`` and ``action_topic``, or ``pose_topic`` in device
+mode) are reliable when every publisher on the topic offers reliable, so that a sample lost
+under load is resent, and best effort otherwise, so that a best-effort publisher still matches
+(:func:`~lff_common.ros.qos.recording_qos`, like rosbag2's adaptive QoS). The choice is made
+again at each ``~/start`` from the publishers then on the topic, and once a second between
+takes, so that a sim started after this node is heard reliably from before the take (a
+subscription made as the take starts might miss its first samples); the log says what was
+chosen and why ("recording /joint_states reliable: 1 publisher, all reliable"). With no
+publisher on the topic it stays best effort.
 
 What goes into a bag, how takes are named and when one is kept:
 :mod:`lff_teach.teach_session`.
@@ -17,11 +27,14 @@ from __future__ import annotations
 
 import sys
 import threading
+from typing import Any, Callable
 
 import rclpy
+from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.subscription import Subscription
 from rclpy.time import Time
 from geometry_msgs.msg import PoseStamped
 from sensor_msgs.msg import JointState
@@ -32,17 +45,62 @@ from lff_common.bags import seconds_to_ns
 from lff_common import interfaces
 from lff_common.outcome import ExitCode
 from lff_common.ros.parameters import declare_parameters
-from lff_common.ros.qos import profile
+from lff_common.ros.qos import profile, recording_qos
 from lff_common.ros.startup import start_node
 from lff_teach.config import TEACH
 from lff_teach.teach_prompt import HELP, PROMPT, parse_command
 from lff_teach.teach_session import NAO_ARM_JOINTS, Reply, TeachSession
 
-#: Incoming streams: best effort matches reliable and best-effort publishers alike; the depth
-#: absorbs a stalled executor (a bag being closed or relabelled) without losing samples.
-STATE_QOS = profile(interfaces.TEACH_STREAM)
+#: How often [s] an idle node matches its recording subscriptions to the publishers, on the
+#: steady clock (sim time stands still while the sim is paused).
+ADAPT_PERIOD = 1.0
 SKELETON_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT)
 VIEW_QOS = profile(interfaces.EVENTS)
+
+
+class RecordingSubscription:
+    """A raw subscription of a recorded topic, reliable while every publisher on it offers
+    reliable (:func:`~lff_common.ros.qos.recording_qos`); best effort until :meth:`adapt`.
+
+    Parameters
+    ----------
+    node : the node it belongs to
+    msg_type, topic, callback : as for ``Node.create_subscription`` (``raw=True``)
+    """
+
+    def __init__(self, node: Node, msg_type: Any, topic: str,
+                 callback: Callable[[bytes], None]) -> None:
+        self._node, self._type, self._callback = node, msg_type, callback
+        self._lock = threading.Lock()  # the prompt's thread adapts too
+        self.qos, _ = recording_qos(interfaces.TEACH_STREAM, [])  # no publisher known yet
+        self.subscription = self._subscribe(topic)
+        self.topic: str = self.subscription.topic_name  # resolved, as the graph lists it
+
+    def _subscribe(self, topic: str) -> Subscription:
+        return self._node.create_subscription(self._type, topic, self._callback,
+                                              profile(self.qos), raw=True)
+
+    def adapt(self) -> tuple[bool, str]:
+        """Choose the reliability from the topic's publishers now; call it between takes only
+        (a new subscription hears nothing until the publishers have matched it).
+
+        Returns
+        -------
+        bool
+            whether the subscription was made anew (the reliability changed)
+        str
+            the choice and why, for the log
+        """
+        with self._lock:
+            qos, why = recording_qos(interfaces.TEACH_STREAM,
+                                     self._node.get_publishers_info_by_topic(self.topic))
+            changed = qos != self.qos
+            if changed:
+                old, self.qos = self.subscription, qos
+                self.subscription = self._subscribe(self.topic)
+                self._node.destroy_subscription(old)
+        return changed, (f"recording {self.topic} "
+                         f"{'reliable' if qos.reliable else 'best effort'}: {why}")
 
 
 class TeachNode(Node):
@@ -63,23 +121,27 @@ class TeachNode(Node):
         self.create_service(StartDemo, "~/start", self._on_start)
         self.create_service(StopDemo, "~/stop", self._on_stop)
         self.create_service(LabelDemo, "~/label", self._on_label)
+        self.recording: list[RecordingSubscription] = []
         if self.config.mode == "kinesthetic":
-            self.create_subscription(JointState, state_topic, self._on_state, STATE_QOS,
-                                     raw=True)
+            self.recording.append(RecordingSubscription(self, JointState, state_topic,
+                                                        self._on_state))
             if c.action_topic:
-                self.create_subscription(JointState, c.action_topic, self._on_action,
-                                         STATE_QOS, raw=True)
+                self.recording.append(RecordingSubscription(self, JointState, c.action_topic,
+                                                            self._on_action))
             source = state_topic
         elif self.config.mode == "device":
-            self.create_subscription(PoseStamped, c.pose_topic,
-                                     lambda data: self.session.on_pose(data, self.now_ns()),
-                                     STATE_QOS, raw=True)
+            self.recording.append(RecordingSubscription(
+                self, PoseStamped, c.pose_topic,
+                lambda data: self.session.on_pose(data, self.now_ns())))
             source = c.pose_topic
         else:
             self._view = self.create_publisher(JointState, view_topic, VIEW_QOS)
             self.create_subscription(Skeleton, skeleton_topic, self._on_skeleton, SKELETON_QOS,
                                      raw=True)
             source = skeleton_topic
+        if self.recording:
+            self.create_timer(ADAPT_PERIOD, self._adapt_between_takes,
+                              clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"teach ready: {self.config.mode} from {source} into "
                                f"{self.config.output_dir}/; call ~/start")
 
@@ -88,6 +150,10 @@ class TeachNode(Node):
         return self.get_clock().now().nanoseconds
 
     def start(self, request: StartDemo.Request) -> Reply:
+        # While a take runs the start is refused, and that take's subscriptions stay as they are.
+        if not self.session.recording:
+            for subscription in self.recording:
+                self.get_logger().info(subscription.adapt()[1])
         return self._logged(self.session.start(
             task=request.task, demonstrator=request.demonstrator, label=request.label,
             failure_mode=request.failure_mode, note=request.note))
@@ -127,6 +193,15 @@ class TeachNode(Node):
         reply = self.label(request)
         response.ok, response.message = reply.ok, reply.message
         return response
+
+    def _adapt_between_takes(self) -> None:
+        # Never during a take: the new subscription would miss samples until matched.
+        if self.session.recording:
+            return
+        for subscription in self.recording:
+            changed, why = subscription.adapt()
+            if changed:
+                self.get_logger().info(why)
 
     def _on_state(self, data: bytes) -> None:
         self.session.on_joint_state(data, self.now_ns())
