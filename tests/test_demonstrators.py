@@ -180,9 +180,10 @@ def flipup_runs(ros, tmp_path_factory):
     runs, trial_id = [], 0
     try:
         for kind in (*FLIPUP.failure_modes, FLIPUP.failure_modes[0]):
-            # A take the teach node recorded incompletely (best-effort states lost under load;
-            # the demonstrator says so and exits 2) is demonstrated once more: these tests are
-            # about what one seed gives, not about the stream's losses.
+            # A take the teach node recorded incompletely (the demonstrator says so and exits 2)
+            # is demonstrated once more: these tests are about what one seed gives. Recording
+            # reliably did not end it: such takes have no stamp gap (states cut at an end, or
+            # extra ones from before the take), not lost samples.
             for _ in range(2):
                 trial_id += 1
                 before = set(rig.bags())
