@@ -42,7 +42,8 @@ def test_a_trial_bag_holds_its_own_states_and_a_lost_state_is_found(ros):
             io._on_state(state(k * PERIOD_NS))
         assert io.recording_gap(103 * PERIOD_NS * 1e-9) == ""   # before the verdict only
         gap = io.recording_gap(107 * PERIOD_NS * 1e-9)
-        assert gap.startswith("the recording lost 2 joint state(s) before the verdict"), gap
+        assert gap.startswith("the recording lost 2 joint state(s)"), gap
+        assert gap.endswith("before the verdict"), gap
         io.record(None)
         io._on_state(state(108 * PERIOD_NS))
         assert recorder.stamps[-1] == 107 * PERIOD_NS

@@ -9,8 +9,9 @@ as recorded; /skeleton (lff_msgs/Skeleton) raw for skeleton demonstrations; one 
 Writing: :class:`BagRecorder` (incremental, for nodes; raw CDR bytes or type-store messages),
 :func:`write_demo_bag` (arrays in, a complete bag out), :func:`write_attempts_bag`
 (parameter-space attempts: a player's, or one robot trial's), :func:`rewrite_demo_info`
-(relabel). Reading: :func:`read_bag` (every message, decoded), :func:`read_demo_bag`
-(arrays and the label) and :func:`read_attempts_bag`. Every failure is a :class:`BagError` reading ``"<path>: <reason>"``.
+(relabel); :class:`StampWindow` (which states a recording holds, by their stamps).
+Reading: :func:`read_bag` (every message, decoded), :func:`read_demo_bag` (arrays and the label)
+and :func:`read_attempts_bag`. Every failure is a :class:`BagError` reading ``"<path>: <reason>"``.
 :mod:`~lff_common.bags.typestore` knows the message types (Jazzy's and lff_msgs'),
 :mod:`~lff_common.bags.info` summarises a bag like ``ros2 bag info``.
 """
@@ -38,6 +39,7 @@ from lff_common.bags.records import (DEFAULT_FRAME_ID, DemoInfoData, JointStates
 from lff_common.bags.recorder import (PARTIAL_SUFFIX, QOS_LATCHED, QOS_RELIABLE, QOS_SENSOR_DATA,
                                      BagRecorder, offered_qos, write_demo_bag)
 from lff_common.bags.relabel import label_bag, rewrite_demo_info
+from lff_common.bags.stamps import StampWindow
 
 __all__ = [
     "AttemptsBag", "ParameterAttempt", "TRIAL_PARAMETERS_TOPIC", "TRIAL_PARAMETERS_TYPE",
@@ -47,7 +49,8 @@ __all__ = [
     "DemoInfoData", "DemoBag", "FLOAT64_MULTI_ARRAY_TYPE", "JOINT_STATES_TOPIC",
     "JOINT_STATE_TYPE", "JointStates", "PARTIAL_SUFFIX", "POSE_STAMPED_TYPE", "PoseBag",
     "TRACKED_POSE_TOPIC", "pose_arrays", "pose_stamped_message", "read_pose_bag", "QOS_LATCHED", "QOS_RELIABLE",
-    "QOS_SENSOR_DATA", "SKELETON_TOPIC", "SKELETON_TYPE", "SkeletonFrame", "TOPIC_TYPES", "TRIAL_OUTCOME_TOPIC",
+    "QOS_SENSOR_DATA", "SKELETON_TOPIC", "SKELETON_TYPE", "SkeletonFrame", "StampWindow",
+    "TOPIC_TYPES", "TRIAL_OUTCOME_TOPIC",
     "TRIAL_OUTCOME_TYPE", "TrialOutcomeData", "demo_info_data", "demo_info_message",
     "float64_multi_array_message", "header_message", "header_stamp_ns", "joint_state_message",
     "offered_qos",

@@ -69,9 +69,8 @@ class ControllerStream:
         if self.latest is not None and self.latest[0] == start_ns:
             stamp, data = self.latest
             io = self.io
-            if io.recorder is not None and io.recorded_until != 1e-9 * stamp:
+            if io.recorder is not None and io.window.accept(stamp):
                 io.recorder.write(JOINT_STATES_TOPIC, stamp, data)
-                io.recorded_until = 1e-9 * stamp
             self(stamp, data)
 
     def __call__(self, stamp: int, data: bytes) -> None:
@@ -158,13 +157,13 @@ class DdsParameterWorld:
                 raise SessionError(f"the sim refused the reset: {reset.message}")
             start = reset.stamp.sec * 1_000_000_000 + reset.stamp.nanosec
             with io.lock:
-                io.record_from = start
+                io.window.start_ns = start
                 stream.begin(start)
             io.wait(lambda: trial_id in io.outcomes, 60.0 + 20.0 * task.timeout,
                     "the sim's verdict", watch_learner=False)  # a watchdog, in wall time
             decided = io.outcomes[trial_id]
-            io.wait(lambda: (io.recorded_until or 0.0) >= _seconds(decided.header.stamp) - 1e-9,
-                    10.0, "the trial's joint states up to its verdict", watch_learner=False)
+            io.wait(lambda: io.recorded(_seconds(decided.header.stamp)), 10.0,
+                    "the trial's joint states up to its verdict", watch_learner=False)
         except BaseException:
             self._release()
             recorder.abort()

@@ -15,7 +15,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
-import numpy as np
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
@@ -26,8 +25,8 @@ from lff_common import interfaces
 from lff_common.bags import (DEMO_INFO_TOPIC, DEMO_INFO_TYPE, FLOAT64_MULTI_ARRAY_TYPE,
                              JOINT_STATE_TYPE, JOINT_STATES_TOPIC, QOS_LATCHED,
                              QOS_SENSOR_DATA, TRIAL_OUTCOME_TOPIC, TRIAL_OUTCOME_TYPE,
-                             BagRecorder, DemoInfoData, TrialOutcomeData, demo_info_message,
-                             header_stamp_ns, trial_outcome_message)
+                             BagRecorder, DemoInfoData, StampWindow, TrialOutcomeData,
+                             demo_info_message, header_stamp_ns, trial_outcome_message)
 from lff_common.ros.calls import GONE_AFTER, GRAPH_POLL, PeerError, call, node_identity
 from lff_common.ros.qos import profile
 from lff_common.ros.startup import spin_in_thread
@@ -54,7 +53,6 @@ class SessionIo:
         self.node = Node("_trial_manager_io")
         self.lock = threading.Lock()
         self.recorder: BagRecorder | None = None
-        self.recorded_until: float | None = None  # stamp of the last state recorded [s]
         self.sim_time = 0.0
         self.outcomes: dict[int, TrialOutcome] = {}
         self.status: ModelStatus | None = None
@@ -63,11 +61,10 @@ class SessionIo:
         self.controller: Callable[[int, bytes], None] | None = None
         """Called (under ``lock``) with (stamp [ns], the raw state) for every state while a
         parameter-space trial's controller answers them (:mod:`lff_learner.ros.parameter_world`)."""
-        self.record_from = 0
-        """States stamped earlier [ns] are not recorded: a trial's bag starts at its start
-        state (the reset's stamp), whatever of the trial before is still on its way here."""
-        self.recorded_stamps: list[int] = []
-        """The stamps [ns] of the states recorded since the recorder was set, in order."""
+        self.window = StampWindow()
+        """The states recorded since the recorder was set: a trial's bag starts at its start
+        state (``window.start_ns``, the reset's stamp), whatever of the trial before is still
+        on its way here."""
         n = self.node
         n.create_subscription(JointState, config.state_topic, self._on_state,
                               profile(interfaces.RECORD), raw=True)
@@ -101,16 +98,10 @@ class SessionIo:
 
     def _on_state(self, data: bytes) -> None:
         stamp = header_stamp_ns(data)  # ~3000 states/s in lockstep: no decoding
-        t = 1e-9 * stamp
         with self.lock:
-            self.sim_time = t
-            # A lockstep sim waiting for its first command publishes its state again, and a
-            # late state of the trial before can arrive after the reset: stamps only go on.
-            if self.recorder is not None and stamp >= self.record_from and \
-                    (self.recorded_until is None or t > self.recorded_until):
+            self.sim_time = 1e-9 * stamp
+            if self.recorder is not None and self.window.accept(stamp):
                 self.recorder.write(JOINT_STATES_TOPIC, stamp, data)
-                self.recorded_until = t
-                self.recorded_stamps.append(stamp)
             if self.controller is not None:
                 self.controller(stamp, data)
 
@@ -118,22 +109,19 @@ class SessionIo:
         """Record the states stamped from ``record_from`` [ns] on into ``recorder`` (None:
         stop recording)."""
         with self.lock:
-            self.recorder, self.recorded_until = recorder, None
-            self.record_from, self.recorded_stamps = record_from, []
+            self.recorder, self.window = recorder, StampWindow(record_from)
+
+    def recorded(self, until: float) -> bool:
+        """Whether the state stamped ``until`` [s] (or a later one) has been recorded."""
+        with self.lock:
+            return self.window.reached(_ns(until))
 
     def recording_gap(self, until: float) -> str:
         """Why the states recorded up to ``until`` [s] are not every state the sim published
-        (a stamp step longer than 1.5 of the shortest: best-effort delivery lost some under
-        load), or "" when none is missing."""
+        (best-effort delivery lost some under load), or "" when none is missing."""
         with self.lock:
-            stamps = np.array(self.recorded_stamps, dtype=np.int64)
-        steps = np.diff(stamps[stamps <= _ns(until)])
-        if steps.size == 0 or steps.max() <= 1.5 * steps.min():
-            return ""
-        lost = int(np.sum(np.round(steps / steps.min()) - 1))
-        return (f"the recording lost {lost} joint state(s) before the verdict (a gap of "
-                f"{1e-6 * steps.max():.1f} ms between stamps, {1e-6 * steps.min():.1f} ms apart "
-                "otherwise)")
+            gap = self.window.gap(_ns(until))
+        return f"the recording {gap} before the verdict" if gap else ""
 
     def _on_command(self, data: bytes) -> None:
         with self.lock:
@@ -365,7 +353,7 @@ class DdsWorld:
         # The verdict can overtake the last states on their way here: the bag is complete,
         # and the same as in process, only with every state up to the verdict's stamp.
         decided = _seconds(io.outcomes[trial_id].header.stamp)
-        io.wait(lambda: (io.recorded_until or 0.0) >= decided - 1e-9, 10.0,
+        io.wait(lambda: io.recorded(decided), 10.0,
                 "the trial's joint states up to its verdict", watch_learner=False)
         with io.lock:
             io.recorder = None
