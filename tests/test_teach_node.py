@@ -133,8 +133,8 @@ class Teach:
     def start(self, **fields):
         return self.call(StartDemo, "start", **fields)
 
-    def stop(self):
-        return self.call(StopDemo, "stop")
+    def stop(self, **fields):
+        return self.call(StopDemo, "stop", **fields)
 
     def label(self, **fields):
         fields.setdefault("reward", math.nan)
@@ -248,6 +248,60 @@ def test_a_take_is_recorded_reliably_when_every_publisher_offers_it(ros, launch,
         k = sample_indices(stamps)
         assert len(k) == reply.samples >= 100 and np.all(np.diff(k) >= 1)
         np.testing.assert_allclose(positions, [[position(i, c) for c in range(3)] for i in k])
+
+
+def state_message(k):
+    """Sample k as StatePublisher publishes it (stamp k / STATE_RATE)."""
+    msg = JointState(name=list(JOINTS), position=[position(k, j) for j in range(len(JOINTS))])
+    msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(stamp_of(k), 1_000_000_000)
+    return msg
+
+
+def stamp_of(k):
+    return round(k / STATE_RATE * 1e9)
+
+
+def test_a_take_holds_exactly_the_states_between_its_start_and_end_stamps(ros, launch,
+                                                                          tmp_path):
+    """The node takes a request before the states still queued for it: the take's bounds are
+    the stamps StartDemo and StopDemo give, not the moments it handles them."""
+    teach = Teach(ros, launch, tmp_path, task="flipup", stop_timeout=1.0)
+    # Reliable with a history holding every burst: nothing is lost on the way, so what the bag
+    # lacks or has in excess is the teach node's doing. Bursts start only once the node
+    # listens reliably (it re-subscribes between takes when the publishers change).
+    reliable = ReliabilityPolicy.RELIABLE
+    publisher = ros.publisher(JointState, teach.topic,
+                              QoSProfile(depth=1000, reliability=reliable))
+    ros.wait_until(lambda: subscription_reliabilities(ros, teach) == [reliable], 20.0,
+                   f"the teach node's one reliable subscription on {teach.topic}")
+    ros.wait_until(lambda: publisher.get_subscription_count() == 1, 20.0,
+                   "the reliable subscription matched")
+    for k in range(40):  # the trial before's states, queued when the take starts
+        publisher.publish(state_message(k))
+    assert teach.start(from_stamp_ns=stamp_of(40)).ok
+    for k in (40, 40, *range(41, 200)):  # the start state re-published, then the take
+        publisher.publish(state_message(k))
+    stop = teach.stop(until_stamp_ns=stamp_of(199))  # the last states still queued
+    assert stop.ok and stop.samples == 160, stop.message
+    stamps, positions = read_demo_bag(stop.bag_path).select(JOINTS)
+    assert sample_indices(stamps).tolist() == list(range(40, 200))
+    np.testing.assert_allclose(positions, [[position(k, c) for c in range(3)]
+                                           for k in range(40, 200)])
+    # An end state that never comes: the stop waits stop_timeout, keeps the take, says so.
+    assert teach.start(from_stamp_ns=stamp_of(300)).ok
+    for k in range(300, 350):
+        publisher.publish(state_message(k))
+    stop = teach.stop(until_stamp_ns=stamp_of(400))
+    assert not stop.ok and "the take is incomplete" in stop.message, stop.message
+    assert f"its last state (stamped {stamp_of(400)} ns) is not in" in stop.message
+    assert stop.samples == 50 and len(read_demo_bag(stop.bag_path).select(JOINTS)[0]) == 50
+    # A start state that never came (the take begins one period late), and a gap.
+    assert teach.start(from_stamp_ns=stamp_of(500)).ok
+    for k in (*range(501, 520), *range(530, 540)):
+        publisher.publish(state_message(k))
+    stop = teach.stop(until_stamp_ns=stamp_of(539))
+    assert not stop.ok and f"its first state (stamped {stamp_of(500)} ns) is not in" in \
+        stop.message and "the recording lost 10 joint state(s)" in stop.message, stop.message
 
 
 def teach_ctl(node, *args):

@@ -12,7 +12,14 @@ A take
   the header stamps stay inside the messages, where the readers take the sample times from.
 - Kinesthetic: /joint_states messages go into the bag byte for byte. Only the first one is
   decoded, to learn the joint names (``joints`` empty: all of them, in its order) or to check
-  that the chosen joints are there.
+  that the chosen joints are there. Which messages belong to the take is decided by their header
+  stamps (:class:`~lff_common.bags.StampWindow`), not by when they are handled: each stamp once
+  and in increasing order (a re-published state is not recorded twice), from ``from_stamp_ns``
+  on when the start gives one (the state a sim's reset published: whatever of the trial before
+  is still queued is left out); a stop with ``until_stamp_ns`` (see the node) closes the take
+  once the state at that stamp is in, and such a take is checked whole: its first state at
+  ``from_stamp_ns``, its last at or after ``until_stamp_ns``, no stamp gap in between
+  (otherwise it is kept, and the stop's reply has ok=false and says what is missing).
 - Device ([HDM20] Sect. IV-A): the teaching device tip's tracked poses
   (geometry_msgs/PoseStamped on ``pose_topic``) are kept at ``sample_rate`` (a pose whose
   header stamp is at least one sample period, less 1 %, after the last kept one) and go into
@@ -50,7 +57,7 @@ import numpy as np
 from lff_common.bags import (DEMO_INFO_TOPIC, DEMO_INFO_TYPE, JOINT_STATE_TYPE,
                              JOINT_STATES_TOPIC, PARTIAL_SUFFIX, POSE_STAMPED_TYPE,
                              TRACKED_POSE_TOPIC, QOS_LATCHED, SKELETON_TOPIC,
-                             SKELETON_TYPE, BagError, BagRecorder, DemoInfoData,
+                             SKELETON_TYPE, BagError, BagRecorder, DemoInfoData, StampWindow,
                              demo_info_message, joint_state_message, label_bag, seconds_to_ns,
                              skeleton_frame)
 from lff_common.bags.messages import NANOSECONDS, header_stamp_ns
@@ -115,6 +122,7 @@ class _Take:
     failure_mode: str
     note: str
     joints: tuple[str, ...] = ()
+    window: StampWindow = field(default_factory=StampWindow)  # kinesthetic: the states' stamps
     first_ns: int | None = None
     last_ns: int = 0
     problem: str = ""  # why the take cannot be kept; set once, the take then ignores input
@@ -213,7 +221,8 @@ class TeachSession:
         return self._take is not None
 
     def start(self, *, task: str = "", demonstrator: str = "", label: str = "",
-              failure_mode: str = "", note: str = "", wall_time: float | None = None) -> Reply:
+              failure_mode: str = "", note: str = "", from_stamp_ns: int = 0,
+              wall_time: float | None = None) -> Reply:
         """Open a new bag and start recording (StartDemo).
 
         Parameters
@@ -222,13 +231,16 @@ class TeachSession:
         label : ``"success"``, ``"failure"`` or ``""`` (label later)
         failure_mode : the failure kind, with ``label="failure"`` only
         note : stored in DemoInfo.note
+        from_stamp_ns : kinesthetic: states stamped earlier [ns] are not recorded, and the take
+            is whole only with its first state stamped this (0: from the first one heard)
         wall_time : seconds since the epoch for the bag name (default: now)
 
         Returns
         -------
         Reply
-            ok=false (nothing opened) while recording, for a bad label or task, or an output
-            directory where the bag cannot be created (the message names it)
+            ok=false (nothing opened) while recording, for a bad label or task, a start stamp
+            outside kinesthetic mode, or an output directory where the bag cannot be created
+            (the message names it)
         """
         task = task or self.config.task
         demonstrator = demonstrator or self.config.demonstrator
@@ -244,6 +256,9 @@ class TeachSession:
             if failure_mode and label != "failure":
                 return Reply(False, f"failure_mode {failure_mode!r} needs label 'failure', got "
                                     f"{label or 'no label'!r}")
+            if from_stamp_ns and self.config.mode != "kinesthetic":
+                return Reply(False, f"from_stamp_ns applies to kinesthetic takes, not to "
+                                    f"{self.config.mode} mode: give 0")
             try:
                 path = new_bag_path(self.output_dir, task,
                                     time.time() if wall_time is None else wall_time)
@@ -255,6 +270,7 @@ class TeachSession:
                 return Reply(False, f"cannot record into {self.output_dir}: {exc}")
             self._take = _Take(recorder=recorder, task=task, demonstrator=demonstrator,
                                label=label, failure_mode=failure_mode, note=note,
+                               window=StampWindow(from_stamp_ns),
                                joints=(THROW_JOINT,) if self.config.mode == "skeleton" else
                                DEVICE_COORDINATES if self.config.mode == "device" else ())
             labelled = f", labelled {label}{' ' + failure_mode if failure_mode else ''}" \
@@ -267,6 +283,14 @@ class TeachSession:
         with self._lock:
             take = self._take
             if take is None or take.problem or self.config.mode != "kinesthetic":
+                return
+            try:
+                stamp_ns = header_stamp_ns(data)  # 500 Hz: the stamp without decoding
+            except ValueError:
+                self._fail(take, f"a {self.config.state_topic} message is too short to be a "
+                                 f"joint state")
+                return
+            if not take.window.accept(stamp_ns):
                 return
             if take.first_ns is None and not self._check_joints(take, data):
                 return
@@ -356,20 +380,36 @@ class TeachSession:
                                                 stamp=frame.stamp))
         return mapped
 
-    def stop(self, now_ns: int) -> Reply:
+    def recorded(self, until_ns: int) -> bool:
+        """Whether a stop with ``until_ns`` [ns] need not wait any longer: the take's state
+        stamped ``until_ns`` (or a later one) is in, or no state can still bring it (no take,
+        not kinesthetic, a take gone wrong)."""
+        with self._lock:
+            take = self._take
+            return (take is None or bool(take.problem) or self.config.mode != "kinesthetic"
+                    or take.window.reached(until_ns))
+
+    def stop(self, now_ns: int, until_ns: int = 0) -> Reply:
         """Close the take (StopDemo): refine (skeleton), write the DemoInfo, keep or drop it.
 
         Parameters
         ----------
         now_ns : the node's time [ns]: DemoInfo's stamp and log time
+        until_ns : kinesthetic: the stamp [ns] of the take's last state; the take is whole only
+            when that state is in (0: whatever arrived); the caller waits for it
+            (:meth:`recorded`)
 
         Returns
         -------
         Reply
-            ok=false when not recording, when nothing usable was recorded (nothing kept) and for
-            a rejected throw (kept, see the module docstring)
+            ok=false when not recording, for an end stamp outside kinesthetic mode (nothing
+            stopped), when nothing usable was recorded (nothing kept), for an incomplete take
+            and a rejected throw (both kept, see the module docstring)
         """
         with self._lock:
+            if until_ns and self.config.mode != "kinesthetic":
+                return Reply(False, f"until_stamp_ns applies to kinesthetic takes, not to "
+                                    f"{self.config.mode} mode: give 0")
             take, self._take = self._take, None
             if take is None:
                 return Reply(False, "not recording: call start first")
@@ -385,7 +425,7 @@ class TeachSession:
                 return Reply(False, f"{problem}: nothing kept")
             try:
                 if self.config.mode == "kinesthetic":
-                    return self._finish_kinesthetic(take, now_ns)
+                    return self._finish_kinesthetic(take, now_ns, until_ns)
                 if self.config.mode == "device":
                     return self._finish_device(take, now_ns)
                 return self._finish_skeleton(take, now_ns)
@@ -493,13 +533,17 @@ class TeachSession:
         self._last = path
         return path, info
 
-    def _finish_kinesthetic(self, take: _Take, now_ns: int) -> Reply:
+    def _finish_kinesthetic(self, take: _Take, now_ns: int, until_ns: int) -> Reply:
         samples = take.recorder.count(JOINT_STATES_TOPIC)
         duration = (take.last_ns - take.first_ns) / NANOSECONDS
+        missing = _missing(take.window, until_ns)
         path, info = self._close(take, now_ns, take.note)
-        return Reply(True, f"recorded {samples} samples over {duration:.3f} s of "
-                           f"{', '.join(info.joints)} into {path} ({_describe_label(info)})",
-                     str(path), duration, samples)
+        summary = (f"recorded {samples} samples over {duration:.3f} s of "
+                   f"{', '.join(info.joints)} into {path} ({_describe_label(info)})")
+        if missing:
+            return Reply(False, f"the take is incomplete: {missing}; kept it: {summary}",
+                         str(path), duration, samples)
+        return Reply(True, summary, str(path), duration, samples)
 
     def _finish_device(self, take: _Take, now_ns: int) -> Reply:
         samples = take.recorder.count(TRACKED_POSE_TOPIC)
@@ -528,6 +572,24 @@ class TeachSession:
         path, info = self._close(take, now_ns, _join(take.note, summary))
         return Reply(True, f"recorded {summary} into {path} ({_describe_label(info)})",
                      str(path), duration, int(stamps.size))
+
+
+def _missing(window: StampWindow, until_ns: int) -> str:
+    """What a take with explicit stamps (a start or an end stamp) lacks, or "" when it holds
+    every state from its start stamp to its end stamp (a take without them: "")."""
+    if not (window.start_ns or until_ns):
+        return ""
+    missing = []
+    if window.start_ns and window.stamps[0] != window.start_ns:
+        missing.append(f"its first state (stamped {window.start_ns} ns) is not in, it starts "
+                       f"at {window.stamps[0]} ns")
+    if until_ns and not window.reached(until_ns):
+        missing.append(f"its last state (stamped {until_ns} ns) is not in, it ends at "
+                       f"{window.last_ns} ns")
+    gap = window.gap(until_ns or window.last_ns)
+    if gap:
+        missing.append(f"the recording {gap}")
+    return "; ".join(missing)
 
 
 def _describe_label(info: DemoInfoData) -> str:

@@ -4,6 +4,15 @@ Node ``teach``; parameters in config/teach.yaml. Services ``~/start`` (lff_msgs/
 ``~/stop`` (StopDemo) and ``~/label`` (LabelDemo); ``teach_ctl`` calls them from the shell and
 ``interactive:=true`` reads commands from stdin (:mod:`lff_teach.teach_prompt`).
 
+A take's bounds are stamps, not the moments its requests are handled: the node takes a request
+before the states still queued for it, so under load a stop could come before the take's last
+states and a start before the last states of the trial before. ``StartDemo.from_stamp_ns``
+(the sim's reset stamp) leaves out states stamped earlier; ``StopDemo.until_stamp_ns`` (the
+take's last state) makes the stop wait until that state is recorded, at most ``stop_timeout``
+seconds, before it closes the bag. The wait does not block the executor (the stop's callback is
+a coroutine), so the states go on being recorded meanwhile; a take that misses its first or last
+state, or has a stamp gap, is kept and the reply says so (:mod:`lff_teach.teach_session`).
+
 - kinesthetic: subscribes ``state_topic`` (sensor_msgs/JointState, raw CDR, depth 1000: 2 s at
   500 Hz) and records every message byte for byte.
 - skeleton: subscribes ``skeleton_topic`` (lff_msgs/Skeleton), publishes each usable frame
@@ -14,11 +23,13 @@ The recording subscriptions (``state_topic`` and ``action_topic``, or ``pose_top
 mode) are reliable when every publisher on the topic offers reliable, so that a sample lost
 under load is resent, and best effort otherwise, so that a best-effort publisher still matches
 (:func:`~lff_common.ros.qos.recording_qos`, like rosbag2's adaptive QoS). The choice is made
-again at each ``~/start`` from the publishers then on the topic, and once a second between
-takes, so that a sim started after this node is heard reliably from before the take (a
-subscription made as the take starts might miss its first samples); the log says what was
-chosen and why ("recording /joint_states reliable: 1 publisher, all reliable"). With no
-publisher on the topic it stays best effort.
+again once a second between takes, never at ``~/start`` nor during a take: a subscription made
+anew drops what the old one still held and hears nothing until the publishers have matched it,
+so a sim started after this node is heard reliably from well before the take; the log says what
+was chosen and why ("recording /joint_states reliable: 1 publisher, all reliable"). With no
+publisher on the topic it stays best effort. A take that lost its first states to a change just
+before it (a sim that came up within a second of the start) is incomplete by its stamps, and
+the stop says so.
 
 What goes into a bag, how takes are named and when one is kept:
 :mod:`lff_teach.teach_session`.
@@ -30,11 +41,13 @@ import threading
 from typing import Any, Callable
 
 import rclpy
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.subscription import Subscription
+from rclpy.task import Future
 from rclpy.time import Time
 from geometry_msgs.msg import PoseStamped
 from sensor_msgs.msg import JointState
@@ -60,7 +73,8 @@ VIEW_QOS = profile(interfaces.EVENTS)
 
 class RecordingSubscription:
     """A raw subscription of a recorded topic, reliable while every publisher on it offers
-    reliable (:func:`~lff_common.ros.qos.recording_qos`); best effort until :meth:`adapt`.
+    reliable (:func:`~lff_common.ros.qos.recording_qos`); best effort until :meth:`adapt`
+    finds it so.
 
     Parameters
     ----------
@@ -71,7 +85,6 @@ class RecordingSubscription:
     def __init__(self, node: Node, msg_type: Any, topic: str,
                  callback: Callable[[bytes], None]) -> None:
         self._node, self._type, self._callback = node, msg_type, callback
-        self._lock = threading.Lock()  # the prompt's thread adapts too
         self.qos, _ = recording_qos(interfaces.TEACH_STREAM, [])  # no publisher known yet
         self.subscription = self._subscribe(topic)
         self.topic: str = self.subscription.topic_name  # resolved, as the graph lists it
@@ -82,7 +95,8 @@ class RecordingSubscription:
 
     def adapt(self) -> tuple[bool, str]:
         """Choose the reliability from the topic's publishers now; call it between takes only
-        (a new subscription hears nothing until the publishers have matched it).
+        (a new subscription hears nothing until the publishers have matched it), from the
+        executor's thread.
 
         Returns
         -------
@@ -91,14 +105,13 @@ class RecordingSubscription:
         str
             the choice and why, for the log
         """
-        with self._lock:
-            qos, why = recording_qos(interfaces.TEACH_STREAM,
-                                     self._node.get_publishers_info_by_topic(self.topic))
-            changed = qos != self.qos
-            if changed:
-                old, self.qos = self.subscription, qos
-                self.subscription = self._subscribe(self.topic)
-                self._node.destroy_subscription(old)
+        qos, why = recording_qos(interfaces.TEACH_STREAM,
+                                 self._node.get_publishers_info_by_topic(self.topic))
+        changed = qos != self.qos
+        if changed:
+            old, self.qos = self.subscription, qos
+            self.subscription = self._subscribe(self.topic)
+            self._node.destroy_subscription(old)
         return changed, (f"recording {self.topic} "
                          f"{'reliable' if qos.reliable else 'best effort'}: {why}")
 
@@ -119,9 +132,14 @@ class TeachNode(Node):
         self.interactive = c.interactive
         self.session = TeachSession(self.config, log_error=self.get_logger().error)
         self.create_service(StartDemo, "~/start", self._on_start)
-        self.create_service(StopDemo, "~/stop", self._on_stop)
+        # Its own group: while a stop waits, the default group's states and timers go on, and
+        # a second stop waits for the first.
+        self.create_service(StopDemo, "~/stop", self._on_stop,
+                            callback_group=MutuallyExclusiveCallbackGroup())
         self.create_service(LabelDemo, "~/label", self._on_label)
         self.recording: list[RecordingSubscription] = []
+        # The stop waiting for the take's state at its stamp [ns], done once that is recorded.
+        self._stopping: tuple[int, Future] | None = None
         if self.config.mode == "kinesthetic":
             self.recording.append(RecordingSubscription(self, JointState, state_topic,
                                                         self._on_state))
@@ -150,16 +168,37 @@ class TeachNode(Node):
         return self.get_clock().now().nanoseconds
 
     def start(self, request: StartDemo.Request) -> Reply:
-        # While a take runs the start is refused, and that take's subscriptions stay as they are.
-        if not self.session.recording:
-            for subscription in self.recording:
-                self.get_logger().info(subscription.adapt()[1])
         return self._logged(self.session.start(
             task=request.task, demonstrator=request.demonstrator, label=request.label,
-            failure_mode=request.failure_mode, note=request.note))
+            failure_mode=request.failure_mode, note=request.note,
+            from_stamp_ns=request.from_stamp_ns))
 
-    def stop(self) -> Reply:
-        return self._logged(self.session.stop(self.now_ns()))
+    def stop(self, until_ns: int = 0) -> Reply:
+        """Close the take now; ``until_ns``: the stamp of its last state, for the check."""
+        return self._logged(self.session.stop(self.now_ns(), until_ns))
+
+    async def stop_when_recorded(self, until_ns: int) -> Reply:
+        """Close the take once its state stamped ``until_ns`` [ns] is recorded (0: now), or
+        after ``stop_timeout`` s without it (the take is then kept as incomplete).
+
+        A coroutine, served in a callback group of its own: the executor goes on with the
+        states while it waits.
+        """
+        if until_ns and not self.session.recorded(until_ns):
+            arrived = Future()
+            self._stopping = (until_ns, arrived)
+            timer = self.create_timer(self.config.stop_timeout,
+                                      lambda: arrived.done() or arrived.set_result(False),
+                                      clock=Clock(clock_type=ClockType.STEADY_TIME))
+            try:
+                if not await arrived:
+                    self.get_logger().warning(
+                        f"no state stamped {until_ns} ns within stop_timeout "
+                        f"{self.config.stop_timeout:g} s: the take is closed without it")
+            finally:
+                self.destroy_timer(timer)
+                self._stopping = None
+        return self.stop(until_ns)
 
     def label(self, request: LabelDemo.Request) -> Reply:
         return self._logged(self.session.label(
@@ -181,9 +220,9 @@ class TeachNode(Node):
         response.ok, response.message, response.bag_path = reply.ok, reply.message, reply.bag_path
         return response
 
-    def _on_stop(self, _request: StopDemo.Request,
-                 response: StopDemo.Response) -> StopDemo.Response:
-        reply = self.stop()
+    async def _on_stop(self, request: StopDemo.Request,
+                       response: StopDemo.Response) -> StopDemo.Response:
+        reply = await self.stop_when_recorded(request.until_stamp_ns)
         response.ok, response.message, response.bag_path = reply.ok, reply.message, reply.bag_path
         response.duration, response.samples = reply.duration, reply.samples
         return response
@@ -205,6 +244,10 @@ class TeachNode(Node):
 
     def _on_state(self, data: bytes) -> None:
         self.session.on_joint_state(data, self.now_ns())
+        stopping = self._stopping
+        if stopping is not None and not stopping[1].done() and \
+                self.session.recorded(stopping[0]):
+            stopping[1].set_result(True)
 
     def _on_action(self, data: bytes) -> None:
         self.session.on_action(data, self.now_ns())
