@@ -177,19 +177,11 @@ def flipup_runs(ros, tmp_path_factory):
     """Each FlipUp failure kind demonstrated with seed 1, then too_little with seed 1 again:
     [(kind, exit status, log, the sim's verdict, the bag)]."""
     rig = TeachRig(ros, tmp_path_factory.mktemp("flipup_demonstrations"))
-    runs, trial_id = [], 0
+    runs = []
     try:
-        for kind in (*FLIPUP.failure_modes, FLIPUP.failure_modes[0]):
-            # A take the teach node recorded incompletely (the demonstrator says so and exits 2)
-            # is demonstrated once more: these tests are about what one seed gives. Recording
-            # reliably did not end it: such takes have no stamp gap (states cut at an end, or
-            # extra ones from before the take), not lost samples.
-            for _ in range(2):
-                trial_id += 1
-                before = set(rig.bags())
-                status, log = rig.demonstrate(kind, seed=1, trial_id=trial_id)
-                if not (status == 2 and "the take is incomplete" in log):
-                    break
+        for trial_id, kind in enumerate((*FLIPUP.failure_modes, FLIPUP.failure_modes[0]), 1):
+            before = set(rig.bags())
+            status, log = rig.demonstrate(kind, seed=1, trial_id=trial_id)
             new = sorted(set(rig.bags()) - before)
             runs.append((kind, status, log, rig.verdict(trial_id) if status != 2 else None,
                          new[0] if len(new) == 1 else None))

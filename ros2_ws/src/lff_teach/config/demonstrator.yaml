@@ -54,7 +54,5 @@
     lockstep: true
     # most guides per second of wall time (lockstep: control periods per second) [1/s]
     max_rate: 1000.0
-    # wall time the teach node gets to write the last states before the take is stopped [s]
-    settle: 0.2
     # wall time for each wait (services, the demonstration) [s]
     timeout: 60.0

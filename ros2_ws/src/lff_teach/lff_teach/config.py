@@ -39,6 +39,9 @@ TEACH = params.ParameterTable(interfaces.TEACH_NODE, [
     params.double("sample_rate", 5.0, "device mode: the rate poses are recorded at ([HDM20]: "
                   "5 Hz); a pose is kept when its stamp is at least 1/sample_rate after the "
                   "last kept one", unit="Hz", above=0.0),
+    params.double("stop_timeout", 10.0, "kinesthetic: longest wait of a ~/stop with "
+                  "until_stamp_ns for the state at that stamp (wall time); then the take is "
+                  "kept as incomplete", unit="s", above=0.0),
     params.string("view_topic", "~/nao_joint_states",
                   "skeleton mode: each usable frame mapped to NAO joints", allow_empty=False),
     params.double("start_angle", _REFINEMENT.start_angle,
@@ -111,8 +114,6 @@ DEMONSTRATOR = params.ParameterTable("demonstrator", [
                 "anything else fails the demonstration"),
     params.double("max_rate", 1000.0, "most guides per second of wall time (lockstep: control "
                   "periods per second)", unit="1/s", above=0.0),
-    params.double("settle", 0.2, "wall time the teach node gets to write the last states before "
-                  "the take is stopped", unit="s", above=0.0),
     params.double("timeout", 60.0, "wall time for each wait (services, the demonstration)",
                   unit="s", above=0.0),
 ])

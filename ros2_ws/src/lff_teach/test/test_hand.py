@@ -120,9 +120,10 @@ def hand_of(periods=100, moving=2):
                        horizon=periods * DT, variability=STILL)
 
 
-def test_the_loop_answers_each_new_state_once_from_the_first_after_the_floor():
-    loop = GuidingLoop(hand_of(), PERIOD_NS, floor_ns=10 * PERIOD_NS, tail=3)
+def test_the_loop_answers_each_new_state_once_from_the_start_stamp():
+    loop = GuidingLoop(hand_of(), PERIOD_NS, start_ns=11 * PERIOD_NS, tail=3)
     assert loop.on_state(10 * PERIOD_NS, 0.6, 0.0) is None       # an earlier trial's
+    loop.on_outcome(10 * PERIOD_NS)                              # and its verdict: ignored
     assert loop.on_state(11 * PERIOD_NS, 0.6, 0.0) is not None   # period 0
     assert loop.on_state(11 * PERIOD_NS, 0.6, 0.0) is None       # re-published
     assert loop.on_state(12 * PERIOD_NS, 0.6, 0.0) is not None   # period 1
@@ -132,10 +133,11 @@ def test_the_loop_answers_each_new_state_once_from_the_first_after_the_floor():
     # state, not answered
     assert [a is not None for a in answered] == [True, True, True, False, False]
     assert loop.done and not loop.problem and loop.expected_states == 6
+    assert loop.end_ns == 16 * PERIOD_NS
 
 
 def test_the_demonstration_lasts_until_the_hand_has_finished_its_motion():
-    loop = GuidingLoop(hand_of(moving=20), PERIOD_NS, floor_ns=-1, tail=3)
+    loop = GuidingLoop(hand_of(moving=20), PERIOD_NS, start_ns=0, tail=3)
     loop.on_state(0, 0.6, 0.0)
     loop.on_outcome(0)                                            # decided at once
     answered = [loop.on_state(k * PERIOD_NS, 0.6, 0.0) is not None for k in range(1, 25)]
@@ -143,23 +145,23 @@ def test_the_demonstration_lasts_until_the_hand_has_finished_its_motion():
 
 
 def test_the_loop_fails_when_something_else_steps_the_sim():
-    loop = GuidingLoop(hand_of(), PERIOD_NS, floor_ns=-1, tail=3)
+    loop = GuidingLoop(hand_of(), PERIOD_NS, start_ns=0, tail=3)
     loop.on_state(0, 0.6, 0.0)
     assert loop.on_state(2 * PERIOD_NS, 0.6, 0.0) is None
     assert loop.done and "stepped without the demonstrator" in loop.problem
     assert loop.expected_states == 0
-    relaxed = GuidingLoop(hand_of(), PERIOD_NS, floor_ns=-1, tail=3, lockstep=False)
+    relaxed = GuidingLoop(hand_of(), PERIOD_NS, start_ns=0, tail=3, lockstep=False)
     relaxed.on_state(0, 0.6, 0.0)
     assert relaxed.on_state(2 * PERIOD_NS, 0.6, 0.0) is not None and not relaxed.done
 
 
 def test_the_loop_fails_on_a_late_verdict_and_without_one():
-    late = GuidingLoop(hand_of(), PERIOD_NS, floor_ns=-1, tail=1)
+    late = GuidingLoop(hand_of(), PERIOD_NS, start_ns=0, tail=1)
     for k in range(5):
         late.on_state(k * PERIOD_NS, 0.6, 0.0)
     late.on_outcome(PERIOD_NS)
     assert late.done and "not reproducible" in late.problem
-    endless = GuidingLoop(hand_of(periods=10), PERIOD_NS, floor_ns=-1, tail=1)
+    endless = GuidingLoop(hand_of(periods=10), PERIOD_NS, start_ns=0, tail=1)
     for k in range(12):
         endless.on_state(k * PERIOD_NS, 0.6, 0.0)
     assert endless.done and "no verdict" in endless.problem

@@ -10,17 +10,22 @@ Node ``demonstrator``; parameters in config/demonstrator.yaml. One demonstration
 
 1. wait for the sim's ``~/reset`` and ``~/pause``, its ``~/guide`` subscription and its
    ``state_topic``, and (``teach_node`` not empty) the teach node's services;
-2. pause the sim, reset it (``trial_id``), start the teach node's take (label failure with the
-   intended failure mode, or success), resume the sim: it re-publishes the start state once,
-   which is the take's first sample;
-3. answer every new state on ``state_topic`` with the hand's torque on ``~/guide``
+2. pause the sim, reset it (``trial_id``), start the teach node's take from the reset's stamp
+   (``from_stamp_ns``; label failure with the intended failure mode, or success), resume the
+   sim: it re-publishes the start state once, which is the take's first sample;
+3. answer every new state of the take (stamped from the reset's stamp on: a state still queued
+   from before the reset is not answered) on ``state_topic`` with the hand's torque on ``~/guide``
    (:class:`~lff_teach.hand.GuidingHand`, :class:`~lff_teach.guiding.GuidingLoop`): closed loop,
    one guide per control period; in lockstep each guide steps the sim once, so the run is
    reproducible from ``seed``;
 4. ``tail`` seconds after the sim's verdict (``/lff/trial_outcome`` of this trial), pause the
-   sim, stop the take, check the teach node recorded every state of the demonstration, label the
-   bag with the sim's verdict and reward (``~/label``), let go of the arm (zero torque) and
-   resume the sim.
+   sim, stop the take at its last state's stamp (``until_stamp_ns``: the teach node closes the
+   bag once that state is in), check the teach node recorded every state of the demonstration,
+   label the bag with the sim's verdict and reward (``~/label``), let go of the arm (zero
+   torque) and resume the sim.
+
+The take's bounds are stamps, not the order in which the peers handle messages: under load the
+teach node takes a request before the states still queued for it, and this node's stream lags.
 
 Exit status 0 when the sim judged the demonstration as the intended ``kind`` (and the take is
 complete); 1 when the sim judged it otherwise: the bag is kept, labelled with what the sim
@@ -83,7 +88,7 @@ class Demonstrator(Node):
         self.teach_node, self.demonstrator, self.trial_id = c.teach_node, c.demonstrator, \
             c.trial_id
         self.tail, self.lockstep, self.max_rate = c.tail, c.lockstep, c.max_rate
-        self.settle, self.timeout = c.settle, c.timeout
+        self.timeout = c.timeout
         self.variability = Variability(
             peak_spread=c.peak_spread, amplitude_spread=c.amplitude_spread, onset=c.onset,
             timing_jitter=c.timing_jitter, tremor_amplitude=c.tremor_amplitude,
@@ -105,7 +110,6 @@ class Demonstrator(Node):
 
         self._cond = threading.Condition()
         self._loop: GuidingLoop | None = None
-        self._newest_ns = -1
         self._joint_index: int | None = None
         self._outcome: TrialOutcome | None = None
         self._paced_from = 0.0  # perf_counter of the first guide [s]
@@ -133,7 +137,6 @@ class Demonstrator(Node):
     def _on_state(self, msg: JointState) -> None:
         stamp = stamp_ns(msg.header.stamp)
         with self._cond:
-            self._newest_ns = max(self._newest_ns, stamp)
             loop = self._loop
             if loop is None or loop.done:
                 return
@@ -165,7 +168,7 @@ class Demonstrator(Node):
         with self._cond:
             loop = self._loop
             # A latched verdict of an earlier trial is older than this one's start.
-            if loop is None or msg.trial_id != self.trial_id or stamp <= loop.floor_ns:
+            if loop is None or msg.trial_id != self.trial_id or stamp < loop.start_ns:
                 return
             self._outcome = msg
             loop.on_outcome(stamp)
@@ -195,20 +198,19 @@ class Demonstrator(Node):
         """
         self.wait_for_peers()
         self._expect(self.call(self._pause, SetBool.Request(data=True)), "pause the sim")
-        with self._cond:
-            floor = self._newest_ns
         reset = self.call(self._reset, ResetSim.Request(trial_id=self.trial_id))
         self._expect(reset, "reset the sim")
+        start_ns = stamp_ns(reset.stamp)
         bag = ""
         if self.teach_node:
             label = "success" if self.kind == "success" else "failure"
             start = self.call(self._start, StartDemo.Request(
                 task=self.task.name, demonstrator=self.demonstrator or f"scripted-hand-{self.seed}",
                 label=label, failure_mode="" if label == "success" else self.kind,
-                note=describe(self.motion, self.seed)))
+                note=describe(self.motion, self.seed), from_stamp_ns=start_ns))
             self._expect(start, "start the take")
             bag = start.bag_path
-        loop = GuidingLoop(self.hand, round(self.period * 1e9), floor,
+        loop = GuidingLoop(self.hand, round(self.period * 1e9), start_ns,
                            round(self.tail / self.period), self.lockstep)
         with self._cond:
             self._loop, self._outcome = loop, None
@@ -239,15 +241,13 @@ class Demonstrator(Node):
 
     def _record(self, loop: GuidingLoop, bag: str) -> None:
         """Stop the take; label it with the sim's verdict when the demonstration is whole."""
-        # The teach node takes a stop request before the states still queued for it, and
-        # nothing shows how far it is: it gets ``settle`` (the sim is paused, nothing new
-        # arrives), and the sample count of its reply is checked.
-        time.sleep(self.settle)
-        stop = self.call(self._stop, StopDemo.Request())
-        self._expect(stop, "stop the take")
+        # The teach node takes a stop request before the states still queued for it: it closes
+        # the bag once the last state is in (a broken loop has none to name: close it now).
+        stop = self.call(self._stop, StopDemo.Request(until_stamp_ns=loop.end_ns))
         if loop.problem:
-            loop.problem += f" (the take {stop.bag_path} was kept, unlabelled by the sim)"
+            loop.problem += f" (the teach node's stop: {stop.message}; unlabelled by the sim)"
             return
+        self._expect(stop, "stop the take")
         if stop.samples != loop.expected_states:
             raise DemonstrationFailed(
                 f"the teach node recorded {stop.samples} of the demonstration's "
