@@ -231,13 +231,14 @@ def test_a_take_is_recorded_reliably_when_every_publisher_offers_it(ros, launch,
                                                                     tmp_path, reliability, why):
     teach = Teach(ros, launch, tmp_path, task="flipup")  # started before its publisher
     publisher = states(teach.topic, QoSProfile(depth=10, reliability=reliability))
-    start = teach.start()
-    assert start.ok, start.message
-    # The graph shows the teach node's subscription as made anew once discovery brings it here.
-    ros.wait_until(lambda: subscription_reliabilities(ros, teach) == [reliability], 20.0,
-                   f"the teach node's one {reliability.name} subscription on {teach.topic}")
+    # It chooses between takes (within a second); the graph shows the subscription made anew
+    # once discovery brings it here.
     ros.wait_until(lambda: f"recording {teach.topic} {why}" in teach.proc.log_text(), 20.0,
                    f"the teach node's log line on its choice ({why})")
+    ros.wait_until(lambda: subscription_reliabilities(ros, teach) == [reliability], 20.0,
+                   f"the teach node's one {reliability.name} subscription on {teach.topic}")
+    start = teach.start()
+    assert start.ok, start.message
     publisher.wait_more(150)
     reply = teach.stop()
     assert reply.ok, reply.message

@@ -46,3 +46,13 @@ def test_a_stream_missing_a_joint_in_every_frame_is_kept_raw_with_the_reason(tmp
                                frames[0].positions)
     with pytest.raises(BagError, match=f"no messages on {JOINT_STATES_TOPIC}"):
         read_demo_bag(reply.bag_path)
+
+
+def test_take_stamps_are_refused_outside_kinesthetic_mode(tmp_path):
+    session = TeachSession(TEACH.config({"mode": "skeleton", "output_dir": str(tmp_path),
+                                         "task": "nao_basket"}))
+    refused = session.start(from_stamp_ns=1)
+    assert not refused.ok and "from_stamp_ns applies to kinesthetic takes" in refused.message
+    assert session.start().ok
+    refused = session.stop(1, until_ns=1)
+    assert not refused.ok and "until_stamp_ns applies" in refused.message and session.recording

@@ -85,9 +85,10 @@ class RecordingSubscription:
     def __init__(self, node: Node, msg_type: Any, topic: str,
                  callback: Callable[[bytes], None]) -> None:
         self._node, self._type, self._callback = node, msg_type, callback
-        self.qos, _ = recording_qos(interfaces.TEACH_STREAM, [])  # no publisher known yet
+        self.qos, why = recording_qos(interfaces.TEACH_STREAM, [])  # no publisher known yet
         self.subscription = self._subscribe(topic)
         self.topic: str = self.subscription.topic_name  # resolved, as the graph lists it
+        self.choice = self._describe(why)  # the last one adapt gave
 
     def _subscribe(self, topic: str) -> Subscription:
         return self._node.create_subscription(self._type, topic, self._callback,
@@ -101,19 +102,24 @@ class RecordingSubscription:
         Returns
         -------
         bool
-            whether the subscription was made anew (the reliability changed)
+            whether the choice or its reason changed (the subscription is made anew when the
+            reliability did)
         str
             the choice and why, for the log
         """
         qos, why = recording_qos(interfaces.TEACH_STREAM,
                                  self._node.get_publishers_info_by_topic(self.topic))
-        changed = qos != self.qos
-        if changed:
+        if qos != self.qos:
             old, self.qos = self.subscription, qos
             self.subscription = self._subscribe(self.topic)
             self._node.destroy_subscription(old)
-        return changed, (f"recording {self.topic} "
-                         f"{'reliable' if qos.reliable else 'best effort'}: {why}")
+        choice, previous = self._describe(why), self.choice
+        self.choice = choice
+        return choice != previous, choice
+
+    def _describe(self, why: str) -> str:
+        reliability = "reliable" if self.qos.reliable else "best effort"
+        return f"recording {self.topic} {reliability}: {why}"
 
 
 class TeachNode(Node):
