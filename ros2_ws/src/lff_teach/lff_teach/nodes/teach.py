@@ -4,11 +4,32 @@ Node ``teach``; parameters in config/teach.yaml. Services ``~/start`` (lff_msgs/
 ``~/stop`` (StopDemo) and ``~/label`` (LabelDemo); ``teach_ctl`` calls them from the shell and
 ``interactive:=true`` reads commands from stdin (:mod:`lff_teach.teach_prompt`).
 
-- kinesthetic: subscribes ``state_topic`` (sensor_msgs/JointState, raw CDR, best effort so any
-  publisher matches, depth 1000: 2 s at 500 Hz) and records every message byte for byte.
+A take's bounds are stamps, not the moments its requests are handled: the node takes a request
+before the states still queued for it, so under load a stop could come before the take's last
+states and a start before the last states of the trial before. ``StartDemo.from_stamp_ns``
+(the sim's reset stamp) leaves out states stamped earlier; ``StopDemo.until_stamp_ns`` (the
+take's last state) makes the stop wait until that state is recorded, at most ``stop_timeout``
+seconds, before it closes the bag. The wait does not block the executor (the stop's callback is
+a coroutine), so the states go on being recorded meanwhile; a take that misses its first or last
+state, or has a stamp gap, is kept and the reply says so (:mod:`lff_teach.teach_session`).
+
+- kinesthetic: subscribes ``state_topic`` (sensor_msgs/JointState, raw CDR, depth 1000: 2 s at
+  500 Hz) and records every message byte for byte.
 - skeleton: subscribes ``skeleton_topic`` (lff_msgs/Skeleton), publishes each usable frame
   mapped to NAO right-arm joints on ``view_topic`` (JointState), and records raw frames, mapped
   angles and, at stop, the refined RShoulderPitch throw.
+
+The recording subscriptions (``state_topic`` and ``action_topic``, or ``pose_topic`` in device
+mode) are reliable when every publisher on the topic offers reliable, so that a sample lost
+under load is resent, and best effort otherwise, so that a best-effort publisher still matches
+(:func:`~lff_common.ros.qos.recording_qos`, like rosbag2's adaptive QoS). The choice is made
+again once a second between takes, never at ``~/start`` nor during a take: a subscription made
+anew drops what the old one still held and hears nothing until the publishers have matched it,
+so a sim started after this node is heard reliably from well before the take; the log says what
+was chosen and why ("recording /joint_states reliable: 1 publisher, all reliable"). With no
+publisher on the topic it stays best effort. A take that lost its first states to a change just
+before it (a sim that came up within a second of the start) is incomplete by its stamps, and
+the stop says so.
 
 What goes into a bag, how takes are named and when one is kept:
 :mod:`lff_teach.teach_session`.
@@ -17,11 +38,16 @@ from __future__ import annotations
 
 import sys
 import threading
+from typing import Any, Callable
 
 import rclpy
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.subscription import Subscription
+from rclpy.task import Future
 from rclpy.time import Time
 from geometry_msgs.msg import PoseStamped
 from sensor_msgs.msg import JointState
@@ -32,17 +58,68 @@ from lff_common.bags import seconds_to_ns
 from lff_common import interfaces
 from lff_common.outcome import ExitCode
 from lff_common.ros.parameters import declare_parameters
-from lff_common.ros.qos import profile
+from lff_common.ros.qos import profile, recording_qos
 from lff_common.ros.startup import start_node
 from lff_teach.config import TEACH
 from lff_teach.teach_prompt import HELP, PROMPT, parse_command
 from lff_teach.teach_session import NAO_ARM_JOINTS, Reply, TeachSession
 
-#: Incoming streams: best effort matches reliable and best-effort publishers alike; the depth
-#: absorbs a stalled executor (a bag being closed or relabelled) without losing samples.
-STATE_QOS = profile(interfaces.TEACH_STREAM)
+#: How often [s] an idle node matches its recording subscriptions to the publishers, on the
+#: steady clock (sim time stands still while the sim is paused).
+ADAPT_PERIOD = 1.0
 SKELETON_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT)
 VIEW_QOS = profile(interfaces.EVENTS)
+
+
+class RecordingSubscription:
+    """A raw subscription of a recorded topic, reliable while every publisher on it offers
+    reliable (:func:`~lff_common.ros.qos.recording_qos`); best effort until :meth:`adapt`
+    finds it so.
+
+    Parameters
+    ----------
+    node : the node it belongs to
+    msg_type, topic, callback : as for ``Node.create_subscription`` (``raw=True``)
+    """
+
+    def __init__(self, node: Node, msg_type: Any, topic: str,
+                 callback: Callable[[bytes], None]) -> None:
+        self._node, self._type, self._callback = node, msg_type, callback
+        self.qos, why = recording_qos(interfaces.TEACH_STREAM, [])  # no publisher known yet
+        self.subscription = self._subscribe(topic)
+        self.topic: str = self.subscription.topic_name  # resolved, as the graph lists it
+        self.choice = self._describe(why)  # the last one adapt gave
+
+    def _subscribe(self, topic: str) -> Subscription:
+        return self._node.create_subscription(self._type, topic, self._callback,
+                                              profile(self.qos), raw=True)
+
+    def adapt(self) -> tuple[bool, str]:
+        """Choose the reliability from the topic's publishers now; call it between takes only
+        (a new subscription hears nothing until the publishers have matched it), from the
+        executor's thread.
+
+        Returns
+        -------
+        bool
+            whether the choice or its reason changed (the subscription is made anew when the
+            reliability did)
+        str
+            the choice and why, for the log
+        """
+        qos, why = recording_qos(interfaces.TEACH_STREAM,
+                                 self._node.get_publishers_info_by_topic(self.topic))
+        if qos != self.qos:
+            old, self.qos = self.subscription, qos
+            self.subscription = self._subscribe(self.topic)
+            self._node.destroy_subscription(old)
+        choice, previous = self._describe(why), self.choice
+        self.choice = choice
+        return choice != previous, choice
+
+    def _describe(self, why: str) -> str:
+        reliability = "reliable" if self.qos.reliable else "best effort"
+        return f"recording {self.topic} {reliability}: {why}"
 
 
 class TeachNode(Node):
@@ -61,25 +138,34 @@ class TeachNode(Node):
         self.interactive = c.interactive
         self.session = TeachSession(self.config, log_error=self.get_logger().error)
         self.create_service(StartDemo, "~/start", self._on_start)
-        self.create_service(StopDemo, "~/stop", self._on_stop)
+        # Its own group: while a stop waits, the default group's states and timers go on, and
+        # a second stop waits for the first.
+        self.create_service(StopDemo, "~/stop", self._on_stop,
+                            callback_group=MutuallyExclusiveCallbackGroup())
         self.create_service(LabelDemo, "~/label", self._on_label)
+        self.recording: list[RecordingSubscription] = []
+        # The stop waiting for the take's state at its stamp [ns], done once that is recorded.
+        self._stopping: tuple[int, Future] | None = None
         if self.config.mode == "kinesthetic":
-            self.create_subscription(JointState, state_topic, self._on_state, STATE_QOS,
-                                     raw=True)
+            self.recording.append(RecordingSubscription(self, JointState, state_topic,
+                                                        self._on_state))
             if c.action_topic:
-                self.create_subscription(JointState, c.action_topic, self._on_action,
-                                         STATE_QOS, raw=True)
+                self.recording.append(RecordingSubscription(self, JointState, c.action_topic,
+                                                            self._on_action))
             source = state_topic
         elif self.config.mode == "device":
-            self.create_subscription(PoseStamped, c.pose_topic,
-                                     lambda data: self.session.on_pose(data, self.now_ns()),
-                                     STATE_QOS, raw=True)
+            self.recording.append(RecordingSubscription(
+                self, PoseStamped, c.pose_topic,
+                lambda data: self.session.on_pose(data, self.now_ns())))
             source = c.pose_topic
         else:
             self._view = self.create_publisher(JointState, view_topic, VIEW_QOS)
             self.create_subscription(Skeleton, skeleton_topic, self._on_skeleton, SKELETON_QOS,
                                      raw=True)
             source = skeleton_topic
+        if self.recording:
+            self.create_timer(ADAPT_PERIOD, self._adapt_between_takes,
+                              clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"teach ready: {self.config.mode} from {source} into "
                                f"{self.config.output_dir}/; call ~/start")
 
@@ -90,10 +176,35 @@ class TeachNode(Node):
     def start(self, request: StartDemo.Request) -> Reply:
         return self._logged(self.session.start(
             task=request.task, demonstrator=request.demonstrator, label=request.label,
-            failure_mode=request.failure_mode, note=request.note))
+            failure_mode=request.failure_mode, note=request.note,
+            from_stamp_ns=request.from_stamp_ns))
 
-    def stop(self) -> Reply:
-        return self._logged(self.session.stop(self.now_ns()))
+    def stop(self, until_ns: int = 0) -> Reply:
+        """Close the take now; ``until_ns``: the stamp of its last state, for the check."""
+        return self._logged(self.session.stop(self.now_ns(), until_ns))
+
+    async def stop_when_recorded(self, until_ns: int) -> Reply:
+        """Close the take once its state stamped ``until_ns`` [ns] is recorded (0: now), or
+        after ``stop_timeout`` s without it (the take is then kept as incomplete).
+
+        A coroutine, served in a callback group of its own: the executor goes on with the
+        states while it waits.
+        """
+        if until_ns and not self.session.recorded(until_ns):
+            arrived = Future()
+            self._stopping = (until_ns, arrived)
+            timer = self.create_timer(self.config.stop_timeout,
+                                      lambda: arrived.done() or arrived.set_result(False),
+                                      clock=Clock(clock_type=ClockType.STEADY_TIME))
+            try:
+                if not await arrived:
+                    self.get_logger().warning(
+                        f"no state stamped {until_ns} ns within stop_timeout "
+                        f"{self.config.stop_timeout:g} s: the take is closed without it")
+            finally:
+                self.destroy_timer(timer)
+                self._stopping = None
+        return self.stop(until_ns)
 
     def label(self, request: LabelDemo.Request) -> Reply:
         return self._logged(self.session.label(
@@ -115,9 +226,9 @@ class TeachNode(Node):
         response.ok, response.message, response.bag_path = reply.ok, reply.message, reply.bag_path
         return response
 
-    def _on_stop(self, _request: StopDemo.Request,
-                 response: StopDemo.Response) -> StopDemo.Response:
-        reply = self.stop()
+    async def _on_stop(self, request: StopDemo.Request,
+                       response: StopDemo.Response) -> StopDemo.Response:
+        reply = await self.stop_when_recorded(request.until_stamp_ns)
         response.ok, response.message, response.bag_path = reply.ok, reply.message, reply.bag_path
         response.duration, response.samples = reply.duration, reply.samples
         return response
@@ -128,8 +239,21 @@ class TeachNode(Node):
         response.ok, response.message = reply.ok, reply.message
         return response
 
+    def _adapt_between_takes(self) -> None:
+        # Never during a take: the new subscription would miss samples until matched.
+        if self.session.recording:
+            return
+        for subscription in self.recording:
+            changed, why = subscription.adapt()
+            if changed:
+                self.get_logger().info(why)
+
     def _on_state(self, data: bytes) -> None:
         self.session.on_joint_state(data, self.now_ns())
+        stopping = self._stopping
+        if stopping is not None and not stopping[1].done() and \
+                self.session.recorded(stopping[0]):
+            stopping[1].set_result(True)
 
     def _on_action(self, data: bytes) -> None:
         self.session.on_action(data, self.now_ns())
