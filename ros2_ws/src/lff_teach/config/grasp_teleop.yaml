@@ -23,7 +23,5 @@
     teach_node: teach
     # the sim's control rate (its `rate` parameter) [Hz]
     rate: 100.0
-    # wall time the teach node gets to write the last messages before the take is stopped [s]
-    settle: 0.2
     # wall time for each wait (a state, a service) [s]
     timeout: 10.0

@@ -173,8 +173,6 @@ GRASP_TELEOP = params.ParameterTable("grasp_teleop", [
                   allow_empty=False),
     params.double("rate", 100.0, "the sim's control rate (its `rate` parameter)", unit="Hz",
                   above=0.0),
-    params.double("settle", 0.2, "wall time the teach node gets to write the last messages "
-                  "before the take is stopped", unit="s", above=0.0),
     params.double("timeout", 10.0, "wall time for each wait (a state, a service)", unit="s",
                   above=0.0),
 ])

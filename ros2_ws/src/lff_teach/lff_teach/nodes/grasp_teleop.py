@@ -12,12 +12,12 @@ over DDS (:class:`~lff_sim_bridge.ros.grasp_client.DdsGraspClient`) with the scr
 :mod:`lff_teach.teleoperator` as the policy; at each decision instant it publishes the arm's and
 fingers' joint state on ``~/joint_states`` and the action on ``/lff/grasp_action``
 (sensor_msgs/JointState named ``a_x a_y a_z a_t``, the state's stamp), which the teach node
-records; after the grasp check, it stops the take, checks every state was recorded and labels
+records; after the grasp check, it stops the take at its last state's stamp (the teach node
+closes it once that state is in: ``until_stamp_ns``), checks every state was recorded and labels
 the bag with the sim's verdict. Exit 0 when every demonstration was recorded, 2 otherwise.
 """
 from __future__ import annotations
 
-import time
 
 import numpy as np
 from rclpy.node import Node
@@ -82,8 +82,9 @@ class GraspTeleop(Node):
         record = self.sim.episode.run(operator, first, on_step=on_step)
         self._publish(self._states, self._joints, record.positions[-1][index],
                       record.stamps[-1])
-        time.sleep(c.settle)
-        stop = call(self._stop, StopDemo.Request(), c.timeout)
+        # the take ends at its last state: the teach node closes it once that state is in
+        stop = call(self._stop, StopDemo.Request(until_stamp_ns=round(record.stamps[-1] * 1e9)),
+                    c.timeout)
         if not stop.ok or stop.samples != len(record.actions) + 1:
             raise PeerError(f"the take {stop.bag_path} holds {stop.samples} of "
                             f"{len(record.actions) + 1} states ({stop.message})")
