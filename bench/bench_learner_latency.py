@@ -6,6 +6,7 @@ Usage (after ``source env.sh``)::
 
     python bench/bench_learner_latency.py                  # 500 Hz and 1 kHz, 10 s per case
     python bench/bench_learner_latency.py --rates 1000 --seconds 5 --no-load
+    python bench/bench_learner_latency.py --priority 50    # stream thread and echo SCHED_FIFO
 
 A separate process (the pinger) publishes sensor_msgs/JointState on /joint_states at the rate
 (absolute deadlines) and timestamps each std_msgs/Float64MultiArray reply on
@@ -30,7 +31,9 @@ A separate process (the pinger) publishes sensor_msgs/JointState on /joint_state
 Printed per case: replies, drops (states without a reply, as the pinger counts them, and as the
 learner's ~/status counts them from its publisher's sequence numbers), p50 / p99 / max round trip
 [ms], and the ratio learner/echo of p50 and p99. Targets: no drops, learner p99 within 1.25 x the
-echo's p99. The machine is shared: compare numbers from the same run.
+echo's p99. The machine is shared: compare numbers from the same run. ``--priority N`` runs the
+learner's stream thread (its ``stream_priority``) and the echo's thread under SCHED_FIFO N
+(:mod:`lff_common.realtime`; where that is refused, both say so and run at normal priority).
 """
 from __future__ import annotations
 
@@ -56,8 +59,9 @@ WAM_JOINTS = ["wam/base_yaw_joint", "wam/shoulder_pitch_joint", "wam/shoulder_ya
 
 # -- the two node processes of the benchmark ----------------------------------------------------
 
-def run_echo() -> None:
-    """The floor: copy each JointState's positions to a Float64MultiArray at once."""
+def run_echo(priority: int) -> None:
+    """The floor: copy each JointState's positions to a Float64MultiArray at once (its thread
+    under SCHED_FIFO ``priority`` when > 0, as the learner's stream is given)."""
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rclpy.qos import qos_profile_sensor_data
@@ -75,6 +79,11 @@ def run_echo() -> None:
         pub.publish(out)
 
     node.create_subscription(JointState, "/joint_states", on_state, qos_profile_sensor_data)
+    from lff_common.realtime import set_thread_priority
+
+    scheduling = set_thread_priority(priority)[1]
+    if scheduling:
+        print(f"echo thread: {scheduling}", flush=True)
     try:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
@@ -310,7 +319,7 @@ def replay_states(bags: list[str], joints: list[str] | None) -> tuple[np.ndarray
 
 
 def measure(case: str, group, workdir: Path, seconds: float, rate: float, joints: list[str],
-            states: np.ndarray, learner_params: dict | None, load: bool
+            states: np.ndarray, learner_params: dict | None, load: bool, priority: int
             ) -> tuple[np.ndarray, int, int | None]:
     """Round trips [ms], the pinger's drops and the learner's own count of drops."""
     from lff_common.processes import ros2_run
@@ -320,10 +329,12 @@ def measure(case: str, group, workdir: Path, seconds: float, rate: float, joints
     result_file = workdir / f"{case}.json"
     loader = None
     if learner_params is None:
-        node = group.start(f"{case}_echo", [sys.executable, __file__, "--role", "echo"])
+        node = group.start(f"{case}_echo", [sys.executable, __file__, "--role", "echo",
+                                            "--priority", str(priority)])
     else:
         node = group.start(f"{case}_learner", ros2_run("lff_learner", "learner",
-                                                       learner_params))
+                                                       {**learner_params,
+                                                        "stream_priority": priority}))
         if not node.wait_for_output("fitted", 120):
             raise SystemExit(f"{case}: the learner did not fit:\n{node.log_text()}")
         if load:
@@ -359,6 +370,8 @@ def main() -> None:
     ap.add_argument("--rates", type=float, nargs="+", default=[500.0, 1000.0])
     ap.add_argument("--rate", type=float, default=500.0)
     ap.add_argument("--no-load", action="store_true", help="nothing beside the stream")
+    ap.add_argument("--priority", type=int, default=0,
+                    help="SCHED_FIFO priority of the learner's stream and the echo (0: normal)")
     ap.add_argument("--joints", default="[]")
     ap.add_argument("--bags", default="[]")
     ap.add_argument("--states")
@@ -368,7 +381,7 @@ def main() -> None:
         str(b) for b in training_set(ROOT / "bags", "flipup")])
     args = ap.parse_args()
     if args.role == "echo":
-        return run_echo()
+        return run_echo(args.priority)
     if args.role == "pinger":
         return run_pinger(json.loads(args.joints), args.states, args.seconds, args.result,
                           args.start_trial, args.rate)
@@ -408,7 +421,7 @@ def main() -> None:
                     params = {**params, "model_dir": str(workdir / f"m{len(results)}_{rate:g}")}
                 name = f"{case.replace(' ', '_').replace('=', '')}_{rate:g}"
                 rtt, drops, counted = measure(name, group, workdir, args.seconds, rate,
-                                              joints, states, params, load)
+                                              joints, states, params, load, args.priority)
                 results[case] = rtt
                 print(f"{rate:>6g} {case:<14}{len(rtt):>9}{drops:>7}"
                       f"{'-' if counted is None else counted:>9}{np.percentile(rtt, 50):>8.3f}"

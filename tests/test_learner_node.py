@@ -138,7 +138,12 @@ def test_joints_default_to_the_bags_demo_info_and_fit_at_start_up(ros, launch, t
 
 
 def test_streaming_one_command_per_state_in_joint_order(ros, launch, tmp_path, demo_bags):
-    srv = start_learner(launch, ros, tmp_path / "models")
+    # stream_priority: the stream thread under SCHED_FIFO where allowed, else a warning saying
+    # why; the stream is the same either way
+    srv = start_learner(launch, ros, tmp_path / "models", stream_priority=10)
+    assert srv["process"].wait_for_output("stream thread:", timeout=10)
+    log = srv["process"].log_text()
+    assert "stream thread: SCHED_FIFO priority 10" in log or "not set" in log, log
     assert fit(ros, srv, demo_bags).ok
     commands, summaries, states = stream_endpoints(ros)
     policy = library_model(demo_bags).policy()

@@ -24,7 +24,9 @@ other threads, fits and updates in one (they take up to seconds) and everything 
 other, so neither a fit nor a query waits for the other; the work of a fit or an update runs in
 a worker process, so that its seconds of EM never hold the interpreter's lock the stream needs.
 The interpreter hands its lock between threads every 0.5 ms (instead of 5 ms), which bounds
-what a query computing beside the stream can delay a command by.
+what a query computing beside the stream can delay a command by. ``stream_priority`` > 0 runs the
+stream's thread alone under SCHED_FIFO (:mod:`lff_common.realtime`; the services' threads and the
+worker keep normal priority).
 """
 from __future__ import annotations
 
@@ -44,6 +46,7 @@ from lff_common import interfaces
 from lff_common.ros.parameters import declare_parameters
 from lff_common.ros.qos import profile
 from lff_common.ros.startup import run_node, spin_in_thread
+from lff_common.realtime import set_thread_priority
 from lff_common.ros.stream_loop import SubscriptionLoop
 from lff_common.worker import Worker
 from lff_learner.config import LEARNER
@@ -62,6 +65,7 @@ class LearnerNode(Node):
     def __init__(self) -> None:
         super().__init__(LEARNER.node)
         config = declare_parameters(self, LEARNER)
+        self.stream_priority: int = config.stream_priority
         # Fits and updates run in a worker process: seconds of EM in a thread of this one
         # would hold the interpreter's lock against the stream (measured: commands seconds late).
         self.worker = Worker()
@@ -249,6 +253,11 @@ def _spin(node: LearnerNode) -> None:
     services = MultiThreadedExecutor(num_threads=2)
     services.add_node(node)
     thread = spin_in_thread(services, "learner_services")
+    # After the services' thread has started: only the stream's thread runs at that priority.
+    done, scheduling = set_thread_priority(node.stream_priority)
+    if scheduling:
+        (node.get_logger().info if done else node.get_logger().warning)(
+            f"stream thread: {scheduling}")
     try:
         node.stream_loop.spin()
     except KeyboardInterrupt:
