@@ -6,7 +6,7 @@ Usage (after ``source env.sh``)::
 
     python bench/bench_learner_latency.py                  # 500 Hz and 1 kHz, 10 s per case
     python bench/bench_learner_latency.py --rates 1000 --seconds 5 --no-load
-    python bench/bench_learner_latency.py --priority 50    # stream thread and echo SCHED_FIFO
+    python bench/bench_learner_latency.py --priority 50    # stream, echo and pinger SCHED_FIFO
 
 A separate process (the pinger) publishes sensor_msgs/JointState on /joint_states at the rate
 (absolute deadlines) and timestamps each std_msgs/Float64MultiArray reply on
@@ -32,8 +32,9 @@ Printed per case: replies, drops (states without a reply, as the pinger counts t
 learner's ~/status counts them from its publisher's sequence numbers), p50 / p99 / max round trip
 [ms], and the ratio learner/echo of p50 and p99. Targets: no drops, learner p99 within 1.25 x the
 echo's p99. The machine is shared: compare numbers from the same run. ``--priority N`` runs the
-learner's stream thread (its ``stream_priority``) and the echo's thread under SCHED_FIFO N
-(:mod:`lff_common.realtime`; where that is refused, both say so and run at normal priority).
+learner's stream thread (its ``stream_priority``), the echo's thread and the pinger (the robot
+driver's side) under SCHED_FIFO N (:mod:`lff_common.realtime`; where that is refused, each says
+so and runs at normal priority).
 """
 from __future__ import annotations
 
@@ -92,8 +93,14 @@ def run_echo(priority: int) -> None:
 
 
 def run_pinger(joints: list[str], states_file: str, seconds: float, result_file: str,
-               start_trial: bool, rate: float) -> None:
-    """Publish states at ``rate``, record when each reply arrives."""
+               start_trial: bool, rate: float, priority: int) -> None:
+    """Publish states at ``rate``, record when each reply arrives (every thread of the process
+    under SCHED_FIFO ``priority`` when > 0: the robot driver's side)."""
+    from lff_common.realtime import set_thread_priority
+
+    scheduling = set_thread_priority(priority)[1]  # before any thread starts: all inherit it
+    if scheduling:
+        print(f"pinger: {scheduling}", flush=True)
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import qos_profile_sensor_data
@@ -347,7 +354,8 @@ def measure(case: str, group, workdir: Path, seconds: float, rate: float, joints
     pinger = group.start(f"{case}_pinger", [
         sys.executable, __file__, "--role", "pinger", "--joints", json.dumps(joints),
         "--states", str(states_file), "--seconds", str(seconds), "--result", str(result_file),
-        "--rate", str(rate), *([] if learner_params is None else ["--start-trial"])])
+        "--rate", str(rate), "--priority", str(priority),
+        *([] if learner_params is None else ["--start-trial"])])
     pinger.popen.wait(seconds + 120)
     if loader is not None:
         loader.stop()
@@ -371,7 +379,8 @@ def main() -> None:
     ap.add_argument("--rate", type=float, default=500.0)
     ap.add_argument("--no-load", action="store_true", help="nothing beside the stream")
     ap.add_argument("--priority", type=int, default=0,
-                    help="SCHED_FIFO priority of the learner's stream and the echo (0: normal)")
+                    help="SCHED_FIFO priority of the learner's stream, the echo and the pinger "
+                         "(0: normal)")
     ap.add_argument("--joints", default="[]")
     ap.add_argument("--bags", default="[]")
     ap.add_argument("--states")
@@ -384,7 +393,7 @@ def main() -> None:
         return run_echo(args.priority)
     if args.role == "pinger":
         return run_pinger(json.loads(args.joints), args.states, args.seconds, args.result,
-                          args.start_trial, args.rate)
+                          args.start_trial, args.rate, args.priority)
     if args.role == "load":
         return run_load(json.loads(args.bags), args.seconds)
 
