@@ -48,4 +48,5 @@ def test_a_trial_bag_holds_its_own_states_and_a_lost_state_is_found(ros):
         io._on_state(state(108 * PERIOD_NS))
         assert recorder.stamps[-1] == 107 * PERIOD_NS
     finally:
+        io.close()  # stop its executor's thread before the session's rclpy shutdown
         io.node.destroy_node()
