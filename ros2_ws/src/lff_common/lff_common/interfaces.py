@@ -76,9 +76,9 @@ STATE_STREAM = Qos(reliable=True, depth=500)
 """What the sim offers on its per-period streams, /joint_states and /lff/tracked_pose: reliable,
 with a history of 1 s at the 500 Hz control rate (0.17 s at ~3000 lockstep states/s). A
 reliable keep-last writer resends a sample a reader missed only while the sample is still in
-its history: at depth 10 (20 ms) a recorder stalled by a loaded machine lost states all the
-same (the teach node 50 of a take's 1294). Keep-last never makes the writer wait for a slow
-reader, so the deeper history does not slow the sim's loop."""
+its history, and depth 10 is 20 ms: less than a recorder's Python thread can stall on a loaded
+machine. Keep-last never makes the writer wait for a slow reader, so the deeper history does
+not slow the sim's loop."""
 LATCHED = Qos(reliable=True, depth=1, latched=True)
 """The last value for late subscribers: model status, trial summaries, outcomes, labels."""
 RECORD = Qos(reliable=False, depth=2000)

@@ -10,6 +10,7 @@ def test_a_window_holds_each_stamp_once_from_its_start_and_knows_its_end_and_gap
     # the trial before's, the start twice (re-published), one late from before, the trial
     assert accepted == [False, False, True, False, True, False, True]
     assert window.stamps == [10 * PERIOD, 11 * PERIOD, 12 * PERIOD]
+    assert window.refused == 4
     assert window.last_ns == 12 * PERIOD
     assert window.reached(12 * PERIOD) and not window.reached(13 * PERIOD)
     assert window.gap(12 * PERIOD) == ""

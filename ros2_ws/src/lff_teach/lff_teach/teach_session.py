@@ -540,6 +540,11 @@ class TeachSession:
         path, info = self._close(take, now_ns, take.note)
         summary = (f"recorded {samples} samples over {duration:.3f} s of "
                    f"{', '.join(info.joints)} into {path} ({_describe_label(info)})")
+        if take.window.refused:
+            # A publisher that does not stamp its states (all 0) would give a one-state take.
+            summary += (f"; left out {take.window.refused} state(s) stamped before the take's "
+                        f"start or not after the state before (states need increasing header "
+                        f"stamps)")
         if missing:
             return Reply(False, f"the take is incomplete: {missing}; kept it: {summary}",
                          str(path), duration, samples)

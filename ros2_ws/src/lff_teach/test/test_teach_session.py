@@ -4,8 +4,9 @@ refuses the bag by name."""
 import numpy as np
 import pytest
 
-from lff_common.bags import (JOINT_STATES_TOPIC, SKELETON_TOPIC, SKELETON_TYPE, BagError,
-                             SkeletonFrame, read_bag, read_demo_bag, skeleton_message)
+from lff_common.bags import (JOINT_STATE_TYPE, JOINT_STATES_TOPIC, SKELETON_TOPIC,
+                             SKELETON_TYPE, BagError, SkeletonFrame, joint_state_message,
+                             read_bag, read_demo_bag, skeleton_message)
 from lff_common.bags.typestore import typestore
 from lff_teach.config import TEACH
 from lff_teach.synthetic_skeleton import throw_over_head
@@ -56,3 +57,17 @@ def test_take_stamps_are_refused_outside_kinesthetic_mode(tmp_path):
     assert session.start().ok
     refused = session.stop(1, until_ns=1)
     assert not refused.ok and "until_stamp_ns applies" in refused.message and session.recording
+
+
+def test_states_without_increasing_stamps_are_left_out_and_the_stop_says_so(tmp_path):
+    """A publisher that does not stamp its joint states (all 0): the take keeps one state, and
+    the stop's message says how many were left out and why, instead of a silent short take."""
+    session = TeachSession(TEACH.config({"output_dir": str(tmp_path), "task": "flipup"}))
+    assert session.start().ok
+    store = typestore()
+    for k in range(5):
+        msg = joint_state_message(["wam/shoulder_pitch_joint"], [0.1 * k], stamp=0.0)
+        session.on_joint_state(store.serialize_cdr(msg, JOINT_STATE_TYPE), k * 2_000_000)
+    reply = session.stop(10_000_000)
+    assert reply.ok and reply.samples == 1
+    assert "left out 4 state(s)" in reply.message and "increasing header stamps" in reply.message

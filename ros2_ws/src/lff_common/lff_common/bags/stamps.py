@@ -25,6 +25,7 @@ class StampWindow:
     def __init__(self, start_ns: int = 0) -> None:
         self.start_ns = int(start_ns)
         self.stamps: list[int] = []
+        self.refused = 0  # states not recorded: stamped before start_ns or not after the last
 
     @property
     def last_ns(self) -> int | None:
@@ -36,9 +37,10 @@ class StampWindow:
 
         No when it is stamped before ``start_ns``, or not after the last one recorded: a
         lockstep sim waiting for its first command publishes its state again, and stamps only
-        go on.
+        go on (counted in ``refused``).
         """
         if stamp_ns < self.start_ns or (self.stamps and stamp_ns <= self.stamps[-1]):
+            self.refused += 1
             return False
         self.stamps.append(stamp_ns)
         return True
