@@ -10,7 +10,8 @@ Usage (after ``source env.sh``)::
 
 A separate process (the pinger) publishes sensor_msgs/JointState on /joint_states at the rate
 (absolute deadlines) and timestamps each std_msgs/Float64MultiArray reply on
-/velocity_controller/commands. Measured one after the other, at each rate:
+/velocity_controller/commands with the middleware's reception time (so the pinger's own executor,
+waiting for a core under the load, is not charged to the node it measures). Measured one after the other, at each rate:
 
 (a) the echo node, a node that copies the positions to the command topic: the floor that rclpy
     and DDS set on this machine (replies carry the sequence number, so matching is exact);
@@ -58,6 +59,10 @@ WAM_JOINTS = ["wam/base_yaw_joint", "wam/shoulder_pitch_joint", "wam/shoulder_ya
               "wam/palm_yaw_joint"]
 
 
+REPLY_QUEUE = 2000
+"""The pinger's queue of replies: 2 s at 1 kHz."""
+
+
 # -- the two node processes of the benchmark ----------------------------------------------------
 
 def run_echo(priority: int) -> None:
@@ -103,7 +108,7 @@ def run_pinger(joints: list[str], states_file: str, seconds: float, result_file:
         print(f"pinger: {scheduling}", flush=True)
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
-    from rclpy.qos import qos_profile_sensor_data
+    from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
     from sensor_msgs.msg import JointState
     from std_msgs.msg import Float64MultiArray
     from std_srvs.srv import Trigger
@@ -111,11 +116,14 @@ def run_pinger(joints: list[str], states_file: str, seconds: float, result_file:
     states = np.load(states_file)
     rclpy.init()
     node = rclpy.create_node("pinger")
-    replies: list[tuple[float, list[float]]] = []  # (arrival time, the command)
+    # (arrival [s, system clock], the command): the middleware's reception time, and a deep
+    # queue, so that this process's own executor waiting for a core under the load neither
+    # delays nor drops a reply (at depth 5 it dropped replies the learner had sent)
+    replies: list[tuple[float, list[float]]] = []
     node.create_subscription(
         Float64MultiArray, "/velocity_controller/commands",
-        lambda m: replies.append((time.perf_counter(), m.data.tolist())),
-        qos_profile_sensor_data)
+        lambda m, info: replies.append((info["received_timestamp"] * 1e-9, m.data.tolist())),
+        QoSProfile(depth=REPLY_QUEUE, reliability=ReliabilityPolicy.BEST_EFFORT))
     pub = node.create_publisher(JointState, "/joint_states", qos_profile_sensor_data)
     executor = SingleThreadedExecutor()
     executor.add_node(node)
@@ -148,7 +156,7 @@ def run_pinger(joints: list[str], states_file: str, seconds: float, result_file:
         msg.position = [float(i), *state[1:]] if not start_trial else state.tolist()
         msg.header.stamp.sec, msg.header.stamp.nanosec = divmod((i + 1) * period_ns,
                                                                 1_000_000_000)
-        sent[i] = time.perf_counter()
+        sent[i] = time.time_ns() * 1e-9  # the clock of the replies' reception times
         pub.publish(msg)
     time.sleep(0.2)
     arrivals = list(replies)
