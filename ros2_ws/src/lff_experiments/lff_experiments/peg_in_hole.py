@@ -46,7 +46,9 @@ def run_job(params: dict, rng_seed: Any) -> dict:
     results = run_session(params["condition"], bags, seed=params["seed"], settings=settings)
     return {"episodes": [{"index": r.index, "explore": r.explore, "success": r.success,
                           "failure_mode": r.failure_mode, "error": list(r.error),
-                          "steps": r.steps, "wall": r.wall} for r in results]}
+                          "steps": r.steps, "wall": r.wall, "note": r.note, "tilt": r.tilt,
+                          "deflection": list(r.deflection), "push": r.push}
+                         for r in results]}
 
 
 def make_jobs(options: dict[str, Any], seeds: list[int]) -> Iterator[tuple[str, dict]]:

@@ -33,9 +33,11 @@ from lff_learner.pets import CEMPlanner, CEMSettings, Ensemble, Eq15Reward
 from lff_learner.reference import CONDITIONS, Reference, fit_reference, load_device_demos
 from lff_sim_bridge.kinematics import ArmKinematics, CartesianServo
 from lff_sim_bridge.sim import Simulation
-from lff_sim_bridge.tasks.peg_in_hole import FLANGE_TO_TIP, HOLE_BOTTOM, PegInHole
+from lff_sim_bridge.tasks.peg_in_hole import (FLANGE_TO_TIP, HOLE_BOTTOM, WRIST_PREFIX,
+                                              PegInHole)
 
 TASK = "peg_in_hole"
+PEG_BODY = WRIST_PREFIX + "peg"
 ROBOT = "ur5"
 MM = 1000.0
 
@@ -91,7 +93,11 @@ class PetsSettings:
 class EpisodeResult:
     """One episode: ``index`` (0-based; the exploration episodes first), ``explore``,
     ``success``, ``failure_mode``, ``error`` [mm], shape (3,) (tip minus the hole's bottom at
-    the end), ``steps`` taken, the ensemble's training error after it, its wall time [s]."""
+    the end), ``steps`` taken, the ensemble's training error after it, its wall time [s];
+    and what the peg ended like: the monitor's ``note``, the peg's ``tilt`` from vertical
+    [deg], the wrist's ``deflection`` [mm], shape (3,) (tip minus flange, less their offset at
+    rest), and ``push``, the mean commanded u_z over the episode's last second [mm/s]
+    (negative: down)."""
 
     index: int
     explore: bool
@@ -101,6 +107,10 @@ class EpisodeResult:
     steps: int
     train_mse: float
     wall: float
+    note: str = ""
+    tilt: float = math.nan
+    deflection: tuple[float, float, float] = (math.nan, math.nan, math.nan)
+    push: float = math.nan
 
 
 def reference_for(condition: str, demo_bags: Sequence[str], settings: PetsSettings,
@@ -203,6 +213,11 @@ class PegWorld:
         """The tip's x-y-z error from the hole's bottom [mm], shape (3,)."""
         return self.task.error(self.sim.model, self.sim.data) * MM
 
+    def tilt(self) -> float:
+        """The peg's axis from vertical [deg]."""
+        axis_z = self.sim.data.xmat[self.sim.model.body(PEG_BODY).id][8]
+        return math.degrees(math.acos(min(1.0, abs(float(axis_z)))))
+
     def reset(self) -> np.ndarray:
         self.sim.reset()
         return self.state()
@@ -256,10 +271,15 @@ def run_session(condition: str, demo_bags: Sequence[str], *, seed: int,
         outcome = world.sim.outcome()
         error = world.error()
         mse = agent.end_episode(states, actions)
+        last_second = actions[-int(settings.control_rate):, 2]
         result = EpisodeResult(index, explore, bool(outcome is not None and outcome.success),
                                outcome.failure_mode if outcome is not None else "",
                                tuple(float(v) for v in error), len(actions), mse,
-                               time.perf_counter() - t0)
+                               time.perf_counter() - t0,
+                               note=outcome.note if outcome is not None else "",
+                               tilt=world.tilt(),
+                               deflection=tuple(float(v) for v in states[-1, :3] - states[-1, 3:]),
+                               push=float(last_second.mean()) if last_second.size else math.nan)
         results.append(result)
         if on_episode is not None:
             on_episode(result)
