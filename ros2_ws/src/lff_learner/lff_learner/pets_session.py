@@ -8,8 +8,8 @@ ROS-free. The same :class:`PetsAgent` runs inside the ``pets`` node over DDS
 An episode: the robot starts at the task's start; every control period (``control_rate``,
 [HDM20]: 5 Hz) the agent reads the state and plans a flange velocity ``u`` [mm/s] (|u_i| <=
 ``action_bound``); the servo maps it onto the UR5's joints every servo period
-(``servo_rate``, 100 Hz, :class:`~lff_sim_bridge.kinematics.CartesianServo`, the flange's
-orientation held) until the next plan. It ends at the task monitor's verdict or after
+(``servo_rate``, 100 Hz, :meth:`~lff_sim_bridge.kinematics.ResolvedRate.for_arm`, the
+flange's orientation held) until the next plan. It ends at the task monitor's verdict or after
 ``steps`` plans (10 s). Before the learning episodes, ``random_episodes`` (1) explore with
 uniformly random actions, as PETS starts: a model needs data before it can plan.
 
@@ -31,7 +31,7 @@ import torch
 from lff_common import validation
 from lff_learner.pets import CEMPlanner, CEMSettings, Ensemble, Eq15Reward
 from lff_learner.reference import CONDITIONS, Reference, fit_reference, load_device_demos
-from lff_sim_bridge.kinematics import ArmKinematics, CartesianServo
+from lff_sim_bridge.kinematics import ArmKinematics, ResolvedRate
 from lff_sim_bridge.sim import Simulation
 from lff_sim_bridge.tasks.peg_in_hole import (FLANGE_TO_TIP, HOLE_BOTTOM, WRIST_PREFIX,
                                               PegInHole)
@@ -200,7 +200,8 @@ class PegWorld:
         self.sim = Simulation(ROBOT, self.task, seed=seed, control_rate=settings.servo_rate)
         self.kinematics = ArmKinematics(ROBOT, "tool0")
         _, rotation = self.kinematics.pose(self.sim.joint_state().position)
-        self.servo = CartesianServo(self.kinematics, rotation, period=1.0 / settings.servo_rate)
+        self.servo = ResolvedRate.for_arm(self.kinematics, rotation,
+                                          period=1.0 / settings.servo_rate)
 
     def state(self) -> np.ndarray:
         """The state [mm], shape (6,) (module docstring)."""

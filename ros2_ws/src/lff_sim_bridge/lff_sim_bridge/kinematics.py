@@ -1,5 +1,5 @@
 """A robot's kinematics from its model file and joint positions alone: site poses, Jacobians,
-inverse kinematics, and the resolved-rate laws that turn a Cartesian velocity into joint
+inverse kinematics, and the resolved-rate law that turns a Cartesian velocity into joint
 velocities within the model's limits.
 
 ROS-free. A controller knows the robot's joint positions (its /joint_states), not the
@@ -12,18 +12,19 @@ Cartesian controller sits on (MoveIt Servo's role on a real UR5).
   ``mj_jacSite`` on a private copy of the model), mimic joints followed.
 - :class:`ArmKinematics`: one site of a serial arm: its pose and Jacobian at ``q``, and inverse
   kinematics.
-- :class:`CartesianServo`: a site's linear velocity to joint velocities, orientation held, no
-  joint past its range within one control period (the peg-in-hole controllers').
-- :class:`ResolvedRate`: the same law with a null-space pull towards a nominal pose and joints
-  near a limit frozen and the rest solved again (the grasp controllers').
+- :class:`ResolvedRate`: a site's linear velocity to joint velocities, orientation held, within
+  the model's limits; one law for every controller here, with two ways of keeping the position
+  limits (``limits``): ``"freeze"`` (joints near a limit frozen and the rest solved again, with
+  a null-space pull towards a nominal pose: the grasp controllers') and ``"stop"`` (no joint past
+  its range within one control period: the peg-in-hole servo, :meth:`ResolvedRate.for_arm`).
 
-Both laws (damped least squares)::
+The law (damped least squares)::
 
     twist = [v; k_o * e_R],       e_R = the rotation vector of R* R^T (holds the orientation R*)
-    qdot  = J^T (J J^T + lambda^2 I)^-1 twist  (+ (I - J^+ J) k_n (q_n - q) in ResolvedRate)
+    qdot  = J^T (J J^T + lambda^2 I)^-1 twist  (+ (I - J^+ J) k_n (q_n - q) given a nominal q_n)
 
 then ``qdot`` is scaled down as a whole (its direction kept) until every joint is within its
-velocity limit. Nothing they return exceeds a limit of the model.
+velocity limit. Nothing it returns exceeds a limit of the model.
 
 Frames: the world frame of the robot's file (the base on the floor).
 """
@@ -164,7 +165,11 @@ class ArmKinematics(Kinematics):
                          f"{max_iter} iterations (residual {math.sqrt(float(error @ error)):.3g})")
 
 
-class CartesianServo:
+LIMIT_POLICIES = ("freeze", "stop")
+"""How :class:`ResolvedRate` keeps the position limits (its Notes)."""
+
+
+class ResolvedRate:
     """Resolved-rate control of a site: a linear velocity to joint velocities, within limits.
 
     The site's orientation is held at ``orientation`` (its angular velocity is
@@ -173,94 +178,67 @@ class CartesianServo:
 
     Parameters
     ----------
-    kinematics : the arm and its site
-    orientation : the rotation matrix to hold, shape (3, 3)
-    damping : damped least squares' lambda [m/rad]: small near singularities' cost
-    orientation_gain : [1/s]
-    period : the control period [s]: a joint never gets a velocity that would take it past its
-        position limit within one period
-
-    Notes
-    -----
-    ``qdot = J^T (J J^T + lambda^2 I)^-1 [v; w]``, then scaled down as a whole (the direction
-    kept) until every joint is within its velocity limit, and zeroed where a joint would leave
-    its range within one period.
-    """
-
-    def __init__(self, kinematics: ArmKinematics, orientation: np.ndarray, *,
-                 damping: float = 1e-3, orientation_gain: float = 2.0,
-                 period: float = 0.01) -> None:
-        self.kinematics = kinematics
-        self.orientation = validation.float_array(orientation, "orientation", shape=(3, 3))
-        self.damping = validation.positive(damping, "damping")
-        self.orientation_gain = validation.positive(orientation_gain, "orientation_gain",
-                                                    allow_zero=True)
-        self.period = validation.positive(period, "period")
-        robot = kinematics.robot
-        self._limit = robot.velocity_limit
-
-    def joint_velocity(self, q: Sequence[float] | np.ndarray,
-                       linear_velocity: Sequence[float] | np.ndarray) -> np.ndarray:
-        """Joint velocities [rad/s], shape (n,), moving the site at ``linear_velocity`` [m/s].
-
-        Raises
-        ------
-        ValueError
-            Wrong shapes or non-finite values (naming the argument).
-        """
-        q = validation.float_array(q, "q", shape=(self.kinematics.n_joints,))
-        v = validation.float_array(linear_velocity, "linear_velocity", shape=(3,))
-        _, rotation = self.kinematics.pose(q)
-        twist = np.concatenate([v, self.orientation_gain
-                                * rotation_error(self.orientation, rotation)])
-        jac = self.kinematics.jacobian(q)
-        qdot = jac.T @ np.linalg.solve(jac @ jac.T + self.damping ** 2 * np.eye(6), twist)
-        scale = float(np.max(np.abs(qdot) / self._limit))
-        if scale > 1.0:
-            qdot /= scale
-        robot = self.kinematics.robot
-        beyond = ((q + qdot * self.period > robot.upper) & (qdot > 0)) | \
-                 ((q + qdot * self.period < robot.lower) & (qdot < 0))
-        qdot[beyond] = 0.0
-        return qdot
-
-
-class ResolvedRate:
-    """Joint velocities that move a site at a Cartesian velocity and hold its orientation.
-
-    Parameters
-    ----------
     kinematics : the robot's :class:`Kinematics`
     site : the site moved (e.g. ``"right_gripper"``)
     joints : the joints used, in command order (e.g. one arm's 7)
     orientation : the orientation held, (3, 3) (columns: the site's axes in the world frame)
-    nominal : (len(joints),) the pose the null space is pulled towards [rad]
-    damping : lambda of the damped least squares [m/s-ish], > 0
+    nominal : (len(joints),) the pose the null space is pulled towards [rad]; None: no
+        null-space term
+    damping : lambda of the damped least squares [m/rad], > 0: small near singularities' cost
     orientation_gain : k_o [1/s]
-    nullspace_gain : k_n [1/s]
-    limit_margin : a joint this close to a position limit [rad] is not driven further in
+    nullspace_gain : k_n [1/s] (with ``nominal``)
+    limits : how the position limits are kept, one of :data:`LIMIT_POLICIES` (Notes)
+    limit_margin : ``"freeze"``: a joint this close to a position limit [rad] is not driven
+        further in
+    period : ``"stop"``: the control period [s]
+
+    Notes
+    -----
+    ``qdot = J^T (J J^T + lambda^2 I)^-1 [v; k_o e_R] (+ (I - J^+ J) k_n (q_n - q))``, scaled
+    down as a whole (the direction kept) until every joint is within its velocity limit. The
+    position limits, by ``limits``:
+
+    - ``"freeze"`` (the grasp controllers'): joints within ``limit_margin`` of a limit that
+      ``qdot`` drives further in are frozen (0) and the rest solved again, until none is;
+      then the scaling.
+    - ``"stop"`` (the peg-in-hole servo's, :meth:`for_arm`): after the scaling, a joint that
+      would pass a limit within one ``period`` is stopped (0), the others kept.
     """
 
     def __init__(self, kinematics: Kinematics, site: str, joints: Sequence[str],
-                 orientation: np.ndarray, nominal: Sequence[float], *, damping: float = 0.02,
-                 orientation_gain: float = 2.0, nullspace_gain: float = 0.5,
-                 limit_margin: float = 0.02) -> None:
+                 orientation: np.ndarray, nominal: Sequence[float] | None = None, *,
+                 damping: float = 0.02, orientation_gain: float = 2.0,
+                 nullspace_gain: float = 0.5, limits: str = "freeze",
+                 limit_margin: float = 0.02, period: float = 0.01) -> None:
         robot = kinematics.robot
         self.kinematics = kinematics
         self.site = site
         self.joints = tuple(joints)
         self._index = robot.indices(self.joints)
         self.orientation = validation.float_array(orientation, "orientation", shape=(3, 3))
-        self.nominal = robot.check_position(self.joints, nominal, field="nominal")
+        self.nominal = None if nominal is None else robot.check_position(
+            self.joints, nominal, field="nominal")
         self.damping = validation.positive(damping, "damping")
         self.orientation_gain = validation.positive(orientation_gain, "orientation_gain",
                                                     allow_zero=True)
         self.nullspace_gain = validation.positive(nullspace_gain, "nullspace_gain",
                                                   allow_zero=True)
+        self.limits = validation.choice(limits, "limits", LIMIT_POLICIES)
         self.limit_margin = validation.positive(limit_margin, "limit_margin", allow_zero=True)
+        self.period = validation.positive(period, "period")
         self._lower = robot.lower[self._index]
         self._upper = robot.upper[self._index]
         self._vmax = robot.velocity_limit[self._index]
+
+    @classmethod
+    def for_arm(cls, kinematics: ArmKinematics, orientation: np.ndarray, *,
+                damping: float = 1e-3, orientation_gain: float = 2.0,
+                period: float = 0.01) -> ResolvedRate:
+        """The law on all joints of a serial arm at its site: no null-space term, the
+        ``"stop"`` policy, ``damping`` 1e-3 (the peg-in-hole controllers' servo)."""
+        return cls(kinematics, kinematics.site, kinematics.robot.joint_names, orientation,
+                   damping=damping, orientation_gain=orientation_gain, limits="stop",
+                   period=period)
 
     def joint_velocity(self, position: Sequence[float] | np.ndarray,
                        linear_velocity: Sequence[float] | np.ndarray) -> np.ndarray:
@@ -274,8 +252,14 @@ class ResolvedRate:
         Returns
         -------
         np.ndarray
-            (len(joints),) [rad/s], within the velocity limits, never driving a joint within
-            ``limit_margin`` of a position limit further towards it.
+            (len(joints),) [rad/s], within the velocity limits, never driving a joint past a
+            position limit (``"stop"``: within one period; ``"freeze"``: further in within
+            ``limit_margin`` of it).
+
+        Raises
+        ------
+        ValueError
+            Wrong shapes or non-finite values (naming the argument).
         """
         v = validation.float_array(linear_velocity, "linear_velocity", shape=(3,))
         kin = self.kinematics
@@ -284,11 +268,18 @@ class ResolvedRate:
         jac = kin.site_jacobian(self.site, self.joints)
         twist = np.concatenate([v, self.orientation_gain * rotation_error(
             self.orientation, kin.site_rotation(self.site))])
+        if self.limits == "stop":
+            qdot = self._within_velocity(self._solve(jac, twist, q, self.nominal))
+            beyond = ((q + qdot * self.period > self._upper) & (qdot > 0)) | \
+                     ((q + qdot * self.period < self._lower) & (qdot < 0))
+            qdot[beyond] = 0.0
+            return qdot
         free = np.ones(len(self.joints), dtype=bool)
         qdot = np.zeros(len(self.joints))
         for _ in range(len(self.joints)):
             qdot[:] = 0.0
-            qdot[free] = self._solve(jac[:, free], twist, q[free], free)
+            qdot[free] = self._solve(jac[:, free], twist, q[free],
+                                     None if self.nominal is None else self.nominal[free])
             blocked = free & (((q <= self._lower + self.limit_margin) & (qdot < 0.0))
                               | ((q >= self._upper - self.limit_margin) & (qdot > 0.0)))
             if not blocked.any():
@@ -297,12 +288,17 @@ class ResolvedRate:
             if not free.any():
                 qdot[:] = 0.0
                 break
-        scale = np.max(np.abs(qdot) / self._vmax)
-        return qdot / scale if scale > 1.0 else qdot
+        return self._within_velocity(qdot)
 
     def _solve(self, jac: np.ndarray, twist: np.ndarray, q: np.ndarray,
-               free: np.ndarray) -> np.ndarray:
-        lam2 = self.damping ** 2
-        pinv = jac.T @ np.linalg.solve(jac @ jac.T + lam2 * np.eye(6), np.eye(6))
+               nominal: np.ndarray | None) -> np.ndarray:
+        gram = jac @ jac.T + self.damping ** 2 * np.eye(6)
+        if nominal is None:  # no projector needed: one solve
+            return jac.T @ np.linalg.solve(gram, twist)
+        pinv = jac.T @ np.linalg.solve(gram, np.eye(6))
         null = np.eye(jac.shape[1]) - pinv @ jac
-        return pinv @ twist + null @ (self.nullspace_gain * (self.nominal[free] - q))
+        return pinv @ twist + null @ (self.nullspace_gain * (nominal - q))
+
+    def _within_velocity(self, qdot: np.ndarray) -> np.ndarray:
+        scale = float(np.max(np.abs(qdot) / self._vmax))
+        return qdot / scale if scale > 1.0 else qdot

@@ -3,7 +3,7 @@ teaching scene's mocap device, the kinematics the controllers stand on."""
 import numpy as np
 import pytest
 
-from lff_sim_bridge.kinematics import ArmKinematics, CartesianServo
+from lff_sim_bridge.kinematics import ArmKinematics, ResolvedRate
 from lff_sim_bridge.sim import Simulation
 from lff_sim_bridge.tasks.peg_in_hole import (FLANGE_TO_TIP, HOLE_AXIS, HOLE_BOTTOM, HOLE_TOP,
                                               START_JOINTS, START_TIP, PegInHole)
@@ -24,7 +24,7 @@ def _sim(clearance=None, tip_xy=None, height=0.02):
 
 def _descend(sim, speed=0.01, seconds=6.0):
     _, rotation = KIN.pose(sim.joint_state().position)
-    servo = CartesianServo(KIN, rotation, period=sim.control_period)
+    servo = ResolvedRate.for_arm(KIN, rotation, period=sim.control_period)
     for _ in range(int(seconds / sim.control_period)):
         sim.step(servo.joint_velocity(sim.joint_state().position, [0.0, 0.0, -speed]))
         if sim.outcome() is not None:
@@ -57,7 +57,7 @@ def test_an_aligned_peg_inserts_and_one_on_the_rim_does_not():
 def test_the_wrist_tilts_when_the_peg_is_pushed_sideways_on_contact():
     sim, _ = _sim(tip_xy=(HOLE_AXIS[0], HOLE_AXIS[1] - 0.01), height=0.001)
     _, rotation = KIN.pose(sim.joint_state().position)
-    servo = CartesianServo(KIN, rotation, period=sim.control_period)
+    servo = ResolvedRate.for_arm(KIN, rotation, period=sim.control_period)
     for velocity in ([0, 0, -0.005],) * 60 + ([0, 0.01, 0],) * 50:
         sim.step(servo.joint_velocity(sim.joint_state().position, velocity))
     tilt = sim.data.qpos[sim.model.joint("wrist/rx").qposadr[0]]
@@ -67,7 +67,7 @@ def test_the_wrist_tilts_when_the_peg_is_pushed_sideways_on_contact():
 def test_leaving_the_workspace_ends_the_trial():
     sim, _ = _sim()
     _, rotation = KIN.pose(sim.joint_state().position)
-    servo = CartesianServo(KIN, rotation, period=sim.control_period)
+    servo = ResolvedRate.for_arm(KIN, rotation, period=sim.control_period)
     for _ in range(400):
         sim.step(servo.joint_velocity(sim.joint_state().position, [0.0, 0.0, 0.05]))
         if sim.outcome() is not None:
@@ -101,7 +101,7 @@ def test_jacobian_matches_finite_differences_and_the_servo_keeps_limits():
         fd = (KIN.pose(q + dq)[0] - KIN.pose(q - dq)[0]) / 2e-6
         assert np.allclose(jac[:3, k], fd, atol=1e-6)
     _, rotation = KIN.pose(q)
-    servo = CartesianServo(KIN, rotation, period=0.01)
+    servo = ResolvedRate.for_arm(KIN, rotation, period=0.01)
     qdot = servo.joint_velocity(q, [0.01, -0.02, 0.005])
     assert np.allclose(jac[:3] @ qdot, [0.01, -0.02, 0.005], atol=1e-5)
     fast = servo.joint_velocity(q, [50.0, 0.0, 0.0])

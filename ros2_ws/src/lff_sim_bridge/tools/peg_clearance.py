@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from lff_sim_bridge.kinematics import ArmKinematics, CartesianServo
+from lff_sim_bridge.kinematics import ArmKinematics, ResolvedRate
 from lff_sim_bridge.sim import Simulation
 from lff_sim_bridge.tasks.peg_in_hole import (FLANGE_TO_TIP, HOLE_AXIS, HOLE_TOP, PEG_RADIUS,
                                               PegInHole)
@@ -37,7 +37,7 @@ def insert(clearance: float, *, start_dy: float, press: float | None) -> tuple:
     q0 = KIN.inverse([HOLE_AXIS[0], HOLE_AXIS[1] + start_dy, HOLE_TOP + height + FLANGE_TO_TIP],
                      rotation, sim.joint_state().position)
     sim.reset(initial_position=q0)
-    servo = CartesianServo(KIN, rotation, period=sim.control_period)
+    servo = ResolvedRate.for_arm(KIN, rotation, period=sim.control_period)
     phase = 2 if press is None else 0
     penetration = radial = 0.0
     for step in range(1000):

@@ -42,7 +42,7 @@ from lff_learner.pets import CEMSettings
 from lff_learner.pets_session import MM, PetsAgent, PetsSettings, reference_for
 from lff_msgs.msg import TrialOutcome
 from lff_msgs.srv import ResetSim
-from lff_sim_bridge.kinematics import ArmKinematics, CartesianServo
+from lff_sim_bridge.kinematics import ArmKinematics, ResolvedRate
 from lff_sim_bridge.robot import load_robot
 from lff_sim_bridge.tasks.peg_in_hole import (FLANGE_TO_TIP, HOLE_BOTTOM, START_JOINTS,
                                               WORKSPACE)
@@ -66,8 +66,8 @@ class PetsNode(Node):
         self.robot = load_robot("ur5")
         self.kinematics = ArmKinematics(self.robot, "tool0")
         q0 = np.array([START_JOINTS[j] for j in self.robot.joint_names])
-        self.servo = CartesianServo(self.kinematics, self.kinematics.pose(q0)[1],
-                                    period=1.0 / c.servo_rate)
+        self.servo = ResolvedRate.for_arm(self.kinematics, self.kinematics.pose(q0)[1],
+                                          period=1.0 / c.servo_rate)
         self._lock = threading.Condition()
         self._state: tuple[int, np.ndarray] | None = None
         self._poses: dict[int, np.ndarray] = {}
