@@ -6,7 +6,8 @@ described as plain data (:class:`Qos`) so the bag store can record it and
 
 Who publishes what (the defaults)::
 
-    sim_bridge     /joint_states, /clock, /lff/trial_outcome;   ~/reset, ~/pause, ~/guide
+    sim_bridge     /joint_states, /clock, /lff/trial_outcome, /lff/tracked_pose;
+                   ~/reset, ~/pause, ~/guide, /lff/mocap (subscribed)
     learner        /velocity_controller/commands, ~/status, ~/trial_summary;
                    ~/fit, ~/query_velocity, ~/start_trial, ~/stop_trial, ~/update
     trial_manager  ~/trial_outcome, ~/pending_label;  ~/run_session (action), ~/label_trial
@@ -30,12 +31,13 @@ TRIAL_PARAMETERS = "/lff/trial_parameters"
 DEMO_INFO = "/lff/demo_info"
 """lff_msgs/DemoInfo: the label inside every demonstration and trial bag."""
 SKELETON = "/skeleton"
+"""lff_msgs/Skeleton frames of a skeleton tracker."""
 #: geometry_msgs/PoseStamped: the motion capture's pose of the task's tracked site (the sim
 #: bridge's, once per control period) and, in a teaching-device bag, the device tip's.
 TRACKED_POSE = "/lff/tracked_pose"
-#: geometry_msgs/PoseStamped targets of the hand holding a teaching device (the sim's mocap).
+#: geometry_msgs/PoseStamped targets of the sim's mocap bodies (header.frame_id: the body), e.g.
+#: the hand holding a teaching device; QoS :data:`MOCAP_QOS`.
 MOCAP = "/lff/mocap"
-"""lff_msgs/Skeleton frames of a skeleton tracker."""
 
 # -- nodes (default names) ------------------------------------------------------------------
 SIM_NODE = "sim_bridge"
@@ -91,6 +93,11 @@ closed or relabelled); best effort until the publishers are known, reliable when
 offer it (:func:`lff_common.ros.qos.recording_qos`)."""
 EVENTS = Qos(reliable=True, depth=10)
 """Ordinary reliable events (labelled trial outcomes, views)."""
+
+MOCAP_QOS = SENSOR_DATA
+"""The sim's mocap subscription: best effort, so that every publisher matches (a motion
+capture streams sensor data; a person clocking the lockstep sim publishes reliable), like the
+sim's command subscription."""
 
 STATUS_QOS = LATCHED
 OUTCOME_QOS = LATCHED

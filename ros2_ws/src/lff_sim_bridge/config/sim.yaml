@@ -34,6 +34,13 @@
     # lockstep: wall time without a command after which the sim re-publishes its waiting state, or
     # steps in real time with the last command [s]
     lockstep_timeout: 0.2
+    # geometry_msgs/PoseStamped poses of the scene's mocap bodies (header.frame_id: the body, e.g.
+    # the teaching device's hand; quaternion w, x, y, z), each held from the next step on; empty: no
+    # subscription
+    mocap_topic: /lff/mocap
+    # lockstep: an accepted mocap pose steps one period with the controlled joints' last command, as
+    # a command does (a person clocks the sim); false: it only moves the body
+    mocap_steps: true
     # compensate the robot's weight in its motors
     gravity_compensation: true
     # open MuJoCo's viewer (needs a display)

@@ -22,7 +22,10 @@ period and the new state is published, from inside the command's call. When comm
 ``lockstep_timeout`` it warns once and free-runs at wall rate with the last command, until a
 command arrives again. With teach joints, an accepted ``~/guide`` message counts as a command
 (it steps one period with the controlled joints' last command), so a demonstrator answering
-each state with its guide torques clocks the sim exactly as a controller does.
+each state with its guide torques clocks the sim exactly as a controller does. Likewise an
+accepted mocap pose (:meth:`SimBridge.mocap`, with ``mocap_steps``): a person answering each
+state with the hand's next pose clocks the sim, and the pose is in before its step (a command on
+another topic could overtake it).
 """
 from __future__ import annotations
 
@@ -55,6 +58,9 @@ PAUSED_WAKE = 1.0
 # The Simulation names its own arguments in its errors; the node's user knows the parameter.
 _PARAMETER_OF_ARGUMENT = {"control_rate": "rate"}
 _T = TypeVar("_T")
+# Simulation.set_mocap's arguments as the fields of the PoseStamped the node receives.
+_MOCAP_FIELDS = {"body": "header.frame_id", "position": "pose.position",
+                 "quaternion": "pose.orientation"}
 
 
 class Logger(Protocol):
@@ -257,6 +263,27 @@ class SimBridge:
                 self._warn("guide-value", f"guide: {err}; ignored")
                 return
             if teach and self._phase is not Phase.REALTIME:
+                self._lockstep(None)
+
+    def mocap(self, body: str, position: Sequence[float], quaternion: Sequence[float]) -> None:
+        """Move the mocap body ``body`` (a hand holding a teaching device) to a pose [m],
+        quaternion (w, x, y, z), held from the next step on (until the next pose or reset).
+
+        A body that is not one of the scene's mocap bodies, a non-finite value or a zero
+        quaternion is logged (throttled), naming the message's field (header.frame_id,
+        pose.position, pose.orientation) and what it expects, and nothing moves. Lockstep with
+        ``mocap_steps``: an accepted pose then steps one period with the controlled joints'
+        last command, unless paused, as a command would; otherwise it waits for the next step.
+        """
+        with self._cond:
+            try:
+                self._sim.set_mocap(body, position, quaternion)
+            except ValueError as err:
+                field = str(err).split(" ", 1)[0].rstrip(":")
+                message = _MOCAP_FIELDS.get(field, field) + str(err)[len(field):]
+                self._warn(("mocap", field), f"mocap ignored ({message}); nothing moved")
+                return
+            if self._config.mocap_steps and self._phase is not Phase.REALTIME:
                 self._lockstep(None)
 
     def set_paused(self, paused: bool) -> str:

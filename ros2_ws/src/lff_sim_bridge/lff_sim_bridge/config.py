@@ -50,6 +50,13 @@ PARAMETERS = params.ParameterTable(interfaces.SIM_NODE, [
     params.double("lockstep_timeout", 0.2, "lockstep: wall time without a command after which "
                   "the sim re-publishes its waiting state, or steps in real time with the last "
                   "command", unit="s", above=0.0),
+    params.string("mocap_topic", interfaces.MOCAP, "geometry_msgs/PoseStamped poses of the "
+                  "scene's mocap bodies (header.frame_id: the body, e.g. the teaching device's "
+                  "hand; quaternion w, x, y, z), each held from the next step on; empty: no "
+                  "subscription"),
+    params.flag("mocap_steps", True, "lockstep: an accepted mocap pose steps one period with "
+                "the controlled joints' last command, as a command does (a person clocks the "
+                "sim); false: it only moves the body"),
     params.flag("gravity_compensation", True, "compensate the robot's weight in its motors"),
     params.flag("viewer", False, "open MuJoCo's viewer (needs a display)"),
 ])

@@ -307,6 +307,12 @@ class Simulation:
             return None
         return self.site_pose(self.task.tracked_site)
 
+    @property
+    def mocap_bodies(self) -> tuple[str, ...]:
+        """The scene's mocap bodies (what :meth:`set_mocap` moves), in model order."""
+        return tuple(self._model.body(i).name for i in range(self._model.nbody)
+                     if self._model.body_mocapid[i] >= 0)
+
     def set_mocap(self, body: str, position: Sequence[float] | np.ndarray,
                   quaternion: Sequence[float] | np.ndarray | None = None) -> None:
         """Move a mocap body (a hand holding a teaching device) to a pose, held until the
@@ -326,7 +332,8 @@ class Simulation:
         index = mujoco.mj_name2id(self._model, mujoco.mjtObj.mjOBJ_BODY, body)
         mocap = int(self._model.body_mocapid[index]) if index >= 0 else -1
         if mocap < 0:
-            raise ValueError(f"body: {body!r} is not a mocap body of the scene")
+            raise ValueError(f"body: {body!r} is not a mocap body of the scene; expected one "
+                             f"of: {', '.join(self.mocap_bodies) or 'none (it has none)'}")
         position = validation.float_array(position, "position", shape=(3,))
         if quaternion is not None:
             quaternion = validation.float_array(quaternion, "quaternion", shape=(4,))
@@ -440,6 +447,23 @@ def _checked_task(task: Task | str | None, robot: Robot) -> Task | None:
     if not (math.isfinite(made.timeout) and made.timeout > 0.0):
         raise ValueError(f"task.timeout: expected a positive time in s, got {made.timeout}")
     return made
+
+
+def period_times(periods: int, control_rate: float, timestep: float) -> np.ndarray:
+    """:attr:`Simulation.time` at each of the first ``periods`` + 1 control periods after a
+    reset [s], shape (periods + 1,), to the bit: MuJoCo adds its timestep once per timestep, and
+    so does this (``k / control_rate`` is off by up to ~1e-12 s after 10 s, which a contact-rich
+    scene turns into millimetres). For whoever counts a Simulation's periods without it: a
+    client over DDS sees only the sim node's stamps.
+
+    Raises
+    ------
+    ValueError
+        a control period that is not a whole number of timesteps (naming the field)
+    """
+    timestep, _, substeps = _periods(control_rate, timestep)
+    summed = np.cumsum(np.full(int(periods) * substeps, timestep))  # in order, as MuJoCo
+    return np.concatenate([[0.0], summed[substeps - 1::substeps]])
 
 
 def _periods(control_rate: float, timestep: float) -> tuple[float, float, int]:

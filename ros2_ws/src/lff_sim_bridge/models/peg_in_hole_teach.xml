@@ -4,7 +4,7 @@ builds the bore), the UR5 turned away, and the teaching device: a copy of the ro
 holding the same peg, with the same tip offset from its marker frame, held by a person's hand.
 
 The hand is a mocap body ("hand", moved by the person through Simulation.set_mocap, the sim
-node's ~/mocap); the device is a free body held to it by the weld "grip" whose softness
+node's /lff/mocap topic); the device is a free body held to it by the weld "grip" whose softness
 (solref 0.02 s, damping ratio 1) stands for the fingers' compliance: pushed against the hole the
 device lags its hand by millimetres and tilts, as a held tool does. The device is gravity
 compensated (the hand carries it). Site device_tip, the centre of the peg's end face, is what

@@ -255,3 +255,18 @@ def test_teach_joint_arguments_are_checked():
         Simulation("wam", controlled_joints=["wam/palm_yaw_joint", "wam/palm_yaw_joint"])
     with pytest.raises(ValueError, match="'elbow' is not a joint of wam"):
         Simulation("wam", controlled_joints=["elbow"])
+
+
+def test_period_times_are_the_simulations_time_to_the_bit():
+    """A client that counts periods (over DDS) has the sim's time as MuJoCo sums it."""
+    from lff_sim_bridge.sim import period_times
+    from lff_sim_bridge.tasks.peg_in_hole import PegInHoleTeach
+
+    task = PegInHoleTeach()
+    sim = Simulation(task.robot, task, control_rate=100.0)
+    times = period_times(200, 100.0, task.timestep)
+    seen = [sim.time] + [sim.step(None) and sim.time for _ in range(200)]
+    assert times.shape == (201,) and list(times) == seen
+    assert times[-1] != 2.0                 # k / rate is not it
+    with pytest.raises(ValueError, match="control_rate"):
+        period_times(10, 300.0, 0.002)

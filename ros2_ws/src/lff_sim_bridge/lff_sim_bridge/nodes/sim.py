@@ -9,8 +9,13 @@ parameters in :data:`~lff_sim_bridge.config.PARAMETERS` and config/sim.yaml).
   /joint_states, same stamp) when the task has one, ``/clock`` with it when
   ``publish_clock``, and ``/lff/trial_outcome`` (lff_msgs/TrialOutcome, label_source "auto",
   :data:`lff_common.interfaces.OUTCOME_QOS`) once per trial when the task's verdict is in;
-- subscribes ``command_topic`` (std_msgs/Float64MultiArray [rad/s] in controlled_joints order)
-  and ``~/guide`` (sensor_msgs/JointState: name + effort [N m] on teach joints);
+- subscribes ``command_topic`` (std_msgs/Float64MultiArray [rad/s] in controlled_joints order),
+  ``~/guide`` (sensor_msgs/JointState: name + effort [N m] on teach joints) and ``mocap_topic``
+  (default ``/lff/mocap``, geometry_msgs/PoseStamped, :data:`lff_common.interfaces.MOCAP_QOS`:
+  header.frame_id names a mocap body of the scene, e.g. ``hand`` holding the teaching device of
+  ``peg_in_hole_teach``; the pose is the body's in the world frame, held from the next step on;
+  in lockstep with ``mocap_steps`` each accepted pose steps one period, see
+  :meth:`~.bridge.SimBridge.mocap`);
 - serves ``~/reset`` (lff_msgs/ResetSim) and ``~/pause`` (std_srvs/SetBool).
 
 The stepping policy (lockstep, free run, realtime) is :class:`~.bridge.SimBridge`'s; this file
@@ -84,6 +89,9 @@ class SimBridgeNode(Node):
         self.create_subscription(JointState, "~/guide",
                                  lambda msg: self._bridge.guide(msg.name, msg.effort),
                                  profile(interfaces.SENSOR_DATA))
+        if config.mocap_topic:
+            self.create_subscription(PoseStamped, config.mocap_topic, self._on_mocap,
+                                     profile(interfaces.MOCAP_QOS))
         self.create_service(ResetSim, "~/reset", self._on_reset)
         self.create_service(SetBool, "~/pause", self._on_pause)
 
@@ -146,6 +154,10 @@ class SimBridgeNode(Node):
         verdict = "success" if end.outcome.success else f"failure ({end.outcome.failure_mode})"
         self.get_logger().info(f"trial {end.trial_id} of {end.task}: {verdict} after "
                                f"{end.outcome.time:.3f} s")
+
+    def _on_mocap(self, msg: PoseStamped) -> None:
+        p, q = msg.pose.position, msg.pose.orientation
+        self._bridge.mocap(msg.header.frame_id, (p.x, p.y, p.z), (q.w, q.x, q.y, q.z))
 
     def _on_reset(self, request: ResetSim.Request,
                   response: ResetSim.Response) -> ResetSim.Response:
