@@ -21,10 +21,13 @@ A take
   ``from_stamp_ns``, its last at or after ``until_stamp_ns``, no stamp gap in between
   (otherwise it is kept, and the stop's reply has ok=false and says what is missing).
 - Device ([HDM20] Sect. IV-A): the teaching device tip's tracked poses
-  (geometry_msgs/PoseStamped on ``pose_topic``) are kept at ``sample_rate`` (a pose whose
-  header stamp is at least one sample period, less 1 %, after the last kept one) and go into
-  the bag byte for byte on :data:`~lff_common.bags.TRACKED_POSE_TOPIC`; DemoInfo ``kind``
-  device, ``joints`` :data:`DEVICE_COORDINATES` (the coordinates demonstrated).
+  (geometry_msgs/PoseStamped on ``pose_topic``) belong to the take by their header stamps as
+  kinesthetic states do (``from_stamp_ns``, ``until_stamp_ns``, each stamp once; the check for
+  a whole take counts every pose heard, kept or not); they are kept at ``sample_rate``
+  (:func:`sample_due`: a pose whose stamp is at least one sample period, less 1 %, after the
+  last kept one) and go into the bag byte for byte on
+  :data:`~lff_common.bags.TRACKED_POSE_TOPIC`; DemoInfo ``kind`` device, ``joints``
+  :data:`DEVICE_COORDINATES` (the coordinates demonstrated).
 - Skeleton: each /skeleton frame is decoded and mapped to NAO right-arm joints
   (:data:`NAO_ARM_JOINTS`); frames the tracker got wrong (a missing, non-finite, low-confidence
   or collapsed arm joint), malformed messages and frames not newer than the last one are dropped
@@ -80,6 +83,14 @@ MALFORMED = "malformed message"
 NOT_NEWER = "stamp not after the previous frame's"
 
 _TASK_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+#: The modes whose takes are bounded by stamps (StartDemo.from_stamp_ns, StopDemo.until_stamp_ns).
+STAMPED_MODES = ("kinesthetic", "device")
+
+
+def sample_due(last_ns: int | None, stamp_ns: int, sample_rate: float) -> bool:
+    """Whether a device pose stamped ``stamp_ns`` [ns] is kept at ``sample_rate`` [Hz] after
+    the last kept one's ``last_ns`` (None: none kept yet): one sample period later, less 1 %."""
+    return last_ns is None or stamp_ns - last_ns >= 0.99 * NANOSECONDS / sample_rate
 
 
 @dataclass(frozen=True)
@@ -122,7 +133,7 @@ class _Take:
     failure_mode: str
     note: str
     joints: tuple[str, ...] = ()
-    window: StampWindow = field(default_factory=StampWindow)  # kinesthetic: the states' stamps
+    window: StampWindow = field(default_factory=StampWindow)  # the states' (poses') stamps
     first_ns: int | None = None
     last_ns: int = 0
     problem: str = ""  # why the take cannot be kept; set once, the take then ignores input
@@ -231,15 +242,16 @@ class TeachSession:
         label : ``"success"``, ``"failure"`` or ``""`` (label later)
         failure_mode : the failure kind, with ``label="failure"`` only
         note : stored in DemoInfo.note
-        from_stamp_ns : kinesthetic: states stamped earlier [ns] are not recorded, and the take
-            is whole only with its first state stamped this (0: from the first one heard)
+        from_stamp_ns : kinesthetic and device: states (poses) stamped earlier [ns] are not
+            recorded, and the take is whole only with its first state stamped this (0: from
+            the first one heard)
         wall_time : seconds since the epoch for the bag name (default: now)
 
         Returns
         -------
         Reply
             ok=false (nothing opened) while recording, for a bad label or task, a start stamp
-            outside kinesthetic mode, or an output directory where the bag cannot be created
+            in skeleton mode, or an output directory where the bag cannot be created
             (the message names it)
         """
         task = task or self.config.task
@@ -256,9 +268,9 @@ class TeachSession:
             if failure_mode and label != "failure":
                 return Reply(False, f"failure_mode {failure_mode!r} needs label 'failure', got "
                                     f"{label or 'no label'!r}")
-            if from_stamp_ns and self.config.mode != "kinesthetic":
-                return Reply(False, f"from_stamp_ns applies to kinesthetic takes, not to "
-                                    f"{self.config.mode} mode: give 0")
+            if from_stamp_ns and self.config.mode not in STAMPED_MODES:
+                return Reply(False, f"from_stamp_ns applies to kinesthetic and device takes, "
+                                    f"not to {self.config.mode} mode: give 0")
             try:
                 path = new_bag_path(self.output_dir, task,
                                     time.time() if wall_time is None else wall_time)
@@ -303,8 +315,8 @@ class TeachSession:
         Returns
         -------
         bool
-            whether it was recorded (a take runs and the pose is one sample period after the
-            last recorded one)
+            whether it was recorded (a take runs, the pose belongs to it by its stamp and is
+            one sample period after the last recorded one)
         """
         with self._lock:
             take = self._take
@@ -315,8 +327,8 @@ class TeachSession:
             except ValueError:
                 self._fail(take, f"a {self.config.pose_topic} message is too short to be a pose")
                 return False
-            period_ns = NANOSECONDS / self.config.sample_rate
-            if take.last_pose_ns is not None and stamp_ns - take.last_pose_ns < 0.99 * period_ns:
+            if not (take.window.accept(stamp_ns)
+                    and sample_due(take.last_pose_ns, stamp_ns, self.config.sample_rate)):
                 return False
             take.last_pose_ns = stamp_ns
             take.received(now_ns)
@@ -382,12 +394,12 @@ class TeachSession:
 
     def recorded(self, until_ns: int) -> bool:
         """Whether a stop with ``until_ns`` [ns] need not wait any longer: the take's state
-        stamped ``until_ns`` (or a later one) is in, or no state can still bring it (no take,
-        not kinesthetic, a take gone wrong)."""
+        stamped ``until_ns`` (or a later one; device mode: a pose, kept or not) is in, or no
+        state can still bring it (no take, skeleton mode, a take gone wrong)."""
         with self._lock:
             take = self._take
-            return (take is None or bool(take.problem) or self.config.mode != "kinesthetic"
-                    or take.window.reached(until_ns))
+            return (take is None or bool(take.problem)
+                    or self.config.mode not in STAMPED_MODES or take.window.reached(until_ns))
 
     def stop(self, now_ns: int, until_ns: int = 0) -> Reply:
         """Close the take (StopDemo): refine (skeleton), write the DemoInfo, keep or drop it.
@@ -395,21 +407,21 @@ class TeachSession:
         Parameters
         ----------
         now_ns : the node's time [ns]: DemoInfo's stamp and log time
-        until_ns : kinesthetic: the stamp [ns] of the take's last state; the take is whole only
-            when that state is in (0: whatever arrived); the caller waits for it
-            (:meth:`recorded`)
+        until_ns : kinesthetic and device: the stamp [ns] of the take's last state (pose); the
+            take is whole only when that state is in (0: whatever arrived); the caller waits
+            for it (:meth:`recorded`)
 
         Returns
         -------
         Reply
-            ok=false when not recording, for an end stamp outside kinesthetic mode (nothing
-            stopped), when nothing usable was recorded (nothing kept), for an incomplete take
-            and a rejected throw (both kept, see the module docstring)
+            ok=false when not recording, for an end stamp in skeleton mode (nothing stopped),
+            when nothing usable was recorded (nothing kept), for an incomplete take and a
+            rejected throw (both kept, see the module docstring)
         """
         with self._lock:
-            if until_ns and self.config.mode != "kinesthetic":
-                return Reply(False, f"until_stamp_ns applies to kinesthetic takes, not to "
-                                    f"{self.config.mode} mode: give 0")
+            if until_ns and self.config.mode not in STAMPED_MODES:
+                return Reply(False, f"until_stamp_ns applies to kinesthetic and device takes, "
+                                    f"not to {self.config.mode} mode: give 0")
             take, self._take = self._take, None
             if take is None:
                 return Reply(False, "not recording: call start first")
@@ -427,7 +439,7 @@ class TeachSession:
                 if self.config.mode == "kinesthetic":
                     return self._finish_kinesthetic(take, now_ns, until_ns)
                 if self.config.mode == "device":
-                    return self._finish_device(take, now_ns)
+                    return self._finish_device(take, now_ns, until_ns)
                 return self._finish_skeleton(take, now_ns)
             except ValueError as exc:  # BagError, or a DemoInfo the recorded data cannot give
                 take.recorder.abort()
@@ -550,12 +562,17 @@ class TeachSession:
                          str(path), duration, samples)
         return Reply(True, summary, str(path), duration, samples)
 
-    def _finish_device(self, take: _Take, now_ns: int) -> Reply:
+    def _finish_device(self, take: _Take, now_ns: int, until_ns: int) -> Reply:
         samples = take.recorder.count(TRACKED_POSE_TOPIC)
         duration = (take.last_ns - take.first_ns) / NANOSECONDS
+        missing = _missing(take.window, until_ns, "pose")
         path, info = self._close(take, now_ns, take.note)
-        return Reply(True, f"recorded {samples} device poses over {duration:.3f} s into {path} "
-                           f"({_describe_label(info)})", str(path), duration, samples)
+        summary = (f"recorded {samples} device poses over {duration:.3f} s into {path} "
+                   f"({_describe_label(info)})")
+        if missing:
+            return Reply(False, f"the take is incomplete: {missing}; kept it: {summary}",
+                         str(path), duration, samples)
+        return Reply(True, summary, str(path), duration, samples)
 
     def _finish_skeleton(self, take: _Take, now_ns: int) -> Reply:
         frames = dropped_summary(take.frames, take.dropped)
@@ -579,9 +596,10 @@ class TeachSession:
                      str(path), duration, int(stamps.size))
 
 
-def _missing(window: StampWindow, until_ns: int) -> str:
+def _missing(window: StampWindow, until_ns: int, what: str = "joint state") -> str:
     """What a take with explicit stamps (a start or an end stamp) lacks, or "" when it holds
-    every state from its start stamp to its end stamp (a take without them: "")."""
+    every state from its start stamp to its end stamp (a take without them: ""); ``what`` the
+    states are, for the message."""
     if not (window.start_ns or until_ns):
         return ""
     missing = []
@@ -591,7 +609,7 @@ def _missing(window: StampWindow, until_ns: int) -> str:
     if until_ns and not window.reached(until_ns):
         missing.append(f"its last state (stamped {until_ns} ns) is not in, it ends at "
                        f"{window.last_ns} ns")
-    gap = window.gap(until_ns or window.last_ns)
+    gap = window.gap(until_ns or window.last_ns, what)
     if gap:
         missing.append(f"the recording {gap}")
     return "; ".join(missing)

@@ -49,11 +49,12 @@ def test_a_stream_missing_a_joint_in_every_frame_is_kept_raw_with_the_reason(tmp
         read_demo_bag(reply.bag_path)
 
 
-def test_take_stamps_are_refused_outside_kinesthetic_mode(tmp_path):
+def test_take_stamps_are_refused_in_skeleton_mode(tmp_path):
     session = TeachSession(TEACH.config({"mode": "skeleton", "output_dir": str(tmp_path),
                                          "task": "nao_basket"}))
     refused = session.start(from_stamp_ns=1)
-    assert not refused.ok and "from_stamp_ns applies to kinesthetic takes" in refused.message
+    assert not refused.ok and "from_stamp_ns applies to kinesthetic and device takes" in \
+        refused.message
     assert session.start().ok
     refused = session.stop(1, until_ns=1)
     assert not refused.ok and "until_stamp_ns applies" in refused.message and session.recording

@@ -49,14 +49,14 @@ class StampWindow:
         """Whether a state stamped at or after ``until_ns`` [ns] has been recorded."""
         return bool(self.stamps) and self.stamps[-1] >= until_ns
 
-    def gap(self, until_ns: int) -> str:
+    def gap(self, until_ns: int, what: str = "joint state") -> str:
         """Why the states recorded up to ``until_ns`` [ns] are not every state published (a
         stamp step longer than 1.5 of the shortest: delivery lost some), ``"lost 2 joint
-        state(s) (a gap of ...)"``, or "" when none is missing."""
+        state(s) (a gap of ...)"`` (``what`` the states are), or "" when none is missing."""
         stamps = np.array(self.stamps, dtype=np.int64)
         steps = np.diff(stamps[stamps <= until_ns])
         if steps.size == 0 or steps.max() <= 1.5 * steps.min():
             return ""
         lost = int(np.sum(np.round(steps / steps.min()) - 1))
-        return (f"lost {lost} joint state(s) (a gap of {1e-6 * steps.max():.1f} ms "
+        return (f"lost {lost} {what}(s) (a gap of {1e-6 * steps.max():.1f} ms "
                 f"between stamps, {1e-6 * steps.min():.1f} ms apart otherwise)")

@@ -7,7 +7,8 @@ Node ``teach``; parameters in config/teach.yaml. Services ``~/start`` (lff_msgs/
 A take's bounds are stamps, not the moments its requests are handled: the node takes a request
 before the states still queued for it, so under load a stop could come before the take's last
 states and a start before the last states of the trial before. ``StartDemo.from_stamp_ns``
-(the sim's reset stamp) leaves out states stamped earlier; ``StopDemo.until_stamp_ns`` (the
+(the sim's reset stamp) leaves out states stamped earlier (kinesthetic and device takes; a
+device take's states are the tracked poses); ``StopDemo.until_stamp_ns`` (the
 take's last state) makes the stop wait until that state is recorded, at most ``stop_timeout``
 seconds, before it closes the bag. The wait does not block the executor (the stop's callback is
 a coroutine), so the states go on being recorded meanwhile; a take that misses its first or last
@@ -154,9 +155,8 @@ class TeachNode(Node):
                                                             self._on_action))
             source = state_topic
         elif self.config.mode == "device":
-            self.recording.append(RecordingSubscription(
-                self, PoseStamped, c.pose_topic,
-                lambda data: self.session.on_pose(data, self.now_ns())))
+            self.recording.append(RecordingSubscription(self, PoseStamped, c.pose_topic,
+                                                        self._on_pose))
             source = c.pose_topic
         else:
             self._view = self.create_publisher(JointState, view_topic, VIEW_QOS)
@@ -250,6 +250,14 @@ class TeachNode(Node):
 
     def _on_state(self, data: bytes) -> None:
         self.session.on_joint_state(data, self.now_ns())
+        self._stop_if_recorded()
+
+    def _on_pose(self, data: bytes) -> None:
+        self.session.on_pose(data, self.now_ns())
+        self._stop_if_recorded()
+
+    def _stop_if_recorded(self) -> None:
+        """Let a waiting stop go on once its last state (pose) is in."""
         stopping = self._stopping
         if stopping is not None and not stopping[1].done() and \
                 self.session.recorded(stopping[0]):
