@@ -22,7 +22,7 @@ def tables() -> dict[Path, object]:
     """Every node's parameter file and the table it is written from."""
     from lff_learner.config import GRASP_POLICY, LEARNER, PETS, TRIAL_MANAGER
     from lff_sim_bridge.config import PARAMETERS as SIM
-    from lff_teach.config import (BAG_PLAYER, DEMONSTRATOR, GRASP_TELEOP,
+    from lff_teach.config import (BAG_PLAYER, DEMONSTRATOR, DEVICE_TELEOP, GRASP_TELEOP,
                                   SKELETON_DEMONSTRATOR, TEACH)
 
     files = {("lff_learner", "learner"): LEARNER,
@@ -33,7 +33,8 @@ def tables() -> dict[Path, object]:
              ("lff_teach", "teach"): TEACH, ("lff_teach", "demonstrator"): DEMONSTRATOR,
              ("lff_teach", "skeleton_demonstrator"): SKELETON_DEMONSTRATOR,
              ("lff_teach", "bag_player"): BAG_PLAYER,
-             ("lff_teach", "grasp_teleop"): GRASP_TELEOP}
+             ("lff_teach", "grasp_teleop"): GRASP_TELEOP,
+             ("lff_teach", "device_teleop"): DEVICE_TELEOP}
     return {SRC / package / "config" / f"{executable}.yaml": table
             for (package, executable), table in files.items()}
 

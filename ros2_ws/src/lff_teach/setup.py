@@ -21,6 +21,7 @@ setup(
     license="Apache-2.0",
     entry_points={
         "console_scripts": [
+            f"device_teleop = {PACKAGE}.nodes.device_teleop:main",
             f"grasp_teleop = {PACKAGE}.nodes.grasp_teleop:main",
             f"teach = {PACKAGE}.nodes.teach:main",
             f"teach_ctl = {PACKAGE}.nodes.teach_ctl:main",

@@ -29,8 +29,8 @@
     # device mode: the rate poses are recorded at ([HDM20]: 5 Hz); a pose is kept when its stamp is
     # at least 1/sample_rate after the last kept one [Hz]
     sample_rate: 5.0
-    # kinesthetic: longest wait of a ~/stop with until_stamp_ns for the state at that stamp (wall
-    # time); then the take is kept as incomplete [s]
+    # kinesthetic and device: longest wait of a ~/stop with until_stamp_ns for the state (pose) at
+    # that stamp (wall time); then the take is kept as incomplete [s]
     stop_timeout: 10.0
     # skeleton mode: each usable frame mapped to NAO joints
     view_topic: ~/nao_joint_states

@@ -6,6 +6,7 @@ keeps the two equal; ``TABLE.config({...})`` gives the frozen config a node runs
 from __future__ import annotations
 
 from lff_common import interfaces, params
+from lff_teach.device_person import DEVICE_KINDS
 from lff_teach.hand import Variability
 from lff_teach.refinement import NAO_RIGHT_ARM_LIMITS, THROW_JOINT, ThrowRefinement
 from lff_teach.synthetic_skeleton import N_ACTORS, N_REPETITIONS
@@ -39,9 +40,9 @@ TEACH = params.ParameterTable(interfaces.TEACH_NODE, [
     params.double("sample_rate", 5.0, "device mode: the rate poses are recorded at ([HDM20]: "
                   "5 Hz); a pose is kept when its stamp is at least 1/sample_rate after the "
                   "last kept one", unit="Hz", above=0.0),
-    params.double("stop_timeout", 10.0, "kinesthetic: longest wait of a ~/stop with "
-                  "until_stamp_ns for the state at that stamp (wall time); then the take is "
-                  "kept as incomplete", unit="s", above=0.0),
+    params.double("stop_timeout", 10.0, "kinesthetic and device: longest wait of a ~/stop "
+                  "with until_stamp_ns for the state (pose) at that stamp (wall time); then the "
+                  "take is kept as incomplete", unit="s", above=0.0),
     params.string("view_topic", "~/nao_joint_states",
                   "skeleton mode: each usable frame mapped to NAO joints", allow_empty=False),
     params.double("start_angle", _REFINEMENT.start_angle,
@@ -177,3 +178,27 @@ GRASP_TELEOP = params.ParameterTable("grasp_teleop", [
                   above=0.0),
 ])
 """The scripted grasp teleoperator (``ros2 run lff_teach grasp_teleop``)."""
+
+DEVICE_TELEOP = params.ParameterTable("device_teleop", [
+    params.string("kind", "success", "what the scripted person aims at", choices=DEVICE_KINDS),
+    params.integer("seed", 0, "the first demonstration's person seed", minimum=0),
+    params.integer("count", 1, "demonstrations, one per seed from seed on", minimum=1,
+                   maximum=10000),
+    params.string("sim_node", interfaces.SIM_NODE, "the sim bridge node's name (task "
+                  "peg_in_hole_teach, lockstep)", allow_empty=False),
+    params.string("pose_topic", interfaces.TRACKED_POSE, "the sim's tracked pose of the device "
+                  "tip (geometry_msgs/PoseStamped): the person's eyes", allow_empty=False),
+    params.string("mocap_topic", interfaces.MOCAP, "the sim's mocap_topic: the hand's pose "
+                  "(geometry_msgs/PoseStamped, frame_id hand) once per state", allow_empty=False),
+    params.string("outcome_topic", interfaces.TRIAL_OUTCOME, "the sim's lff_msgs/TrialOutcome",
+                  allow_empty=False),
+    params.string("teach_node", interfaces.TEACH_NODE, "teach node to record with (device mode, "
+                  "its pose_topic the sim's tracked pose)", allow_empty=False),
+    params.double("rate", 100.0, "the sim's control rate (its `rate` parameter)", unit="Hz",
+                  above=0.0),
+    params.double("sample_rate", 5.0, "the teach node's sample_rate: the poses each take must "
+                  "hold", unit="Hz", above=0.0),
+    params.double("timeout", 10.0, "wall time for each wait (a state, a service, the verdict)",
+                  unit="s", above=0.0),
+])
+"""The scripted teaching-device person over DDS (``ros2 run lff_teach device_teleop``)."""
