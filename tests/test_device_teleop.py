@@ -5,6 +5,7 @@ the tip's tracked pose, and the device_teleop node moving the sim's mocap hand a
 person. The bag must equal the in-process ``record_device_demonstration`` of the same kind and
 seed: the same 51 poses at the same stamps (from the take's first), the same poses to the bit
 (the person sees the same tip and answers in lockstep: DDS changes nothing) and the same label.
+An unknown kind ends the node at start, exit 2, naming the parameter and the kinds.
 """
 from __future__ import annotations
 
@@ -45,3 +46,10 @@ def test_a_device_demonstration_over_dds_equals_the_in_process_one(launch, tmp_p
     assert dds.info.success == outcome.success
     assert (dds.info.kind, dds.info.task, dds.info.robot, dds.info.demonstrator) == (
         "device", "peg_in_hole", "ur5", f"scripted-device-person-{seed}")
+
+
+def test_an_unknown_kind_ends_the_teleop_at_start_naming_the_parameter(launch):
+    proc = launch.run("lff_teach", "device_teleop", name="device_teleop_bad",
+                      params={"kind": "sideways"})
+    assert proc.popen.wait(30.0) == 2
+    assert "kind" in proc.log_text() and "overshoot_+x" in proc.log_text()
