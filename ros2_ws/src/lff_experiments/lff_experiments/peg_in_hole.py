@@ -4,6 +4,7 @@ successful ones only, and none (the hole's position)::
 
     experiments run peg_in_hole                          # 3 conditions x 10 seeds x 10 episodes
     experiments run peg_in_hole --seeds 3 --option episodes=5
+    experiments run peg_in_hole --option reference=pose --out results/peg_in_hole_pose
 
 Each job is one learning session (:func:`lff_learner.pets_session.run_session`) on the shipped
 device demonstrations (``bags/peg_in_hole``, or ``--option bags=DIR``): one exploration
@@ -11,7 +12,10 @@ episode, then ``episodes`` learning episodes. A session succeeds when its last e
 the peg ([HDM20] counts a session a success when the learned strategy inserts it). The table
 gives the successes of 10 beside [HDM20]'s 8, 5 and 0; the figure, like Fig. 7, the mean
 absolute x-y-z error (norm) and z error at the end of each learning episode over the sessions,
-with their standard deviations. Job keys: ``<condition>-s<seed>``.
+with their standard deviations. ``reference=pose`` makes the references and the reward follow
+the device's pose (the tip and the peg's top) instead of the tip alone
+(:class:`~lff_learner.pets_session.PetsSettings`). Job keys: ``<condition>-s<seed>``, with
+``reference=pose`` ``<condition>-pose-s<seed>``.
 """
 from __future__ import annotations
 
@@ -26,6 +30,8 @@ from .registry import register
 from .table import Table
 
 CONDITIONS = ("success_failure", "success_only", "no_demo")
+REFERENCES = ("tip", "pose")
+"""lff_learner.reference.REFERENCES (not imported here: the job imports the learner)."""
 PAPER = {"success_failure": "8/10", "success_only": "5/10", "no_demo": "0/10"}
 LABELS = {"success_failure": "success and failure", "success_only": "success only",
           "no_demo": "no demo"}
@@ -36,13 +42,14 @@ def _default_bags() -> str:
 
 
 def run_job(params: dict, rng_seed: Any) -> dict:
-    """One PETS session; ``params``: condition, seed, episodes, bags (a directory). The
-    session's seed is the replication seed, the same for the three conditions (paired
-    sessions, as [HDM20]'s 10 seeds), so ``rng_seed`` is not used."""
+    """One PETS session; ``params``: condition, seed, episodes, bags (a directory), reference
+    (absent: ``tip``). The session's seed is the replication seed, the same for the three
+    conditions (paired sessions, as [HDM20]'s 10 seeds), so ``rng_seed`` is not used."""
     from lff_learner.pets_session import PetsSettings, run_session
 
     bags = sorted(str(p) for p in Path(params["bags"]).iterdir() if p.is_dir())
-    settings = PetsSettings(episodes=params["episodes"])
+    settings = PetsSettings(episodes=params["episodes"],
+                            reference=params.get("reference", "tip"))
     results = run_session(params["condition"], bags, seed=params["seed"], settings=settings)
     return {"episodes": [{"index": r.index, "explore": r.explore, "success": r.success,
                           "failure_mode": r.failure_mode, "error": list(r.error),
@@ -59,11 +66,18 @@ def make_jobs(options: dict[str, Any], seeds: list[int]) -> Iterator[tuple[str, 
     if unknown or not conditions:
         raise ExperimentError(f"option 'conditions' must list some of {', '.join(CONDITIONS)}; "
                               f"got {options['conditions']!r}")
+    if options["reference"] not in REFERENCES:
+        raise ExperimentError(f"option 'reference' must be one of {', '.join(REFERENCES)}; "
+                              f"got {options['reference']!r}")
     bags = options["bags"] or _default_bags()
+    # The default's jobs carry no reference, so runs made before the option stay valid.
+    extra = {} if options["reference"] == "tip" else {"reference": options["reference"]}
+    tag = "".join(f"-{v}" for v in extra.values())
     for condition in conditions:
         for seed in seeds:
-            yield f"{condition}-s{seed}", {"condition": condition, "seed": seed,
-                                           "episodes": options["episodes"], "bags": bags}
+            yield f"{condition}{tag}-s{seed}", {"condition": condition, "seed": seed,
+                                                "episodes": options["episodes"], "bags": bags,
+                                                **extra}
 
 
 def reduce(results: list[JobResult], options: dict[str, Any]) -> Reduction:
@@ -109,6 +123,8 @@ EXPERIMENT = register(Experiment(
     job_function=run_job, make_jobs=make_jobs, reduce=reduce,
     options={"conditions": Option(",".join(CONDITIONS), "comma-separated conditions"),
              "episodes": Option(10, "learning episodes per session ([HDM20]: 10)"),
+             "reference": Option("tip", "what the references and the reward follow: tip, or "
+                                        "pose (the tip and the peg's top)"),
              "bags": Option("", "directory of the device demonstrations (default: "
                                 "$LFF_ROOT/bags/peg_in_hole)")},
     default_seeds=10,

@@ -30,6 +30,9 @@
     epochs: 50
     # Gibbs sweeps of the PC-GMM
     pcgmm_sweeps: 30
+    # what the reference and the reward follow: the tip's position, or the device's pose (tip and
+    # peg top) (one of: tip, pose)
+    reference: tip
     # CEM candidates I
     candidates: 300
     # CEM iterations L

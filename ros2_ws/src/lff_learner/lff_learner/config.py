@@ -194,6 +194,8 @@ PETS = params.ParameterTable("pets", [
                   above=0.0),
     params.integer("epochs", 50, "ensemble training passes per episode", minimum=1),
     params.integer("pcgmm_sweeps", 30, "Gibbs sweeps of the PC-GMM", minimum=1),
+    params.string("reference", "tip", "what the reference and the reward follow: the tip's "
+                  "position, or the device's pose (tip and peg top)", choices=("tip", "pose")),
     params.integer("candidates", 300, "CEM candidates I", minimum=2),
     params.integer("iterations", 5, "CEM iterations L", minimum=1),
     params.integer("elites", 100, "CEM elites J", minimum=1),

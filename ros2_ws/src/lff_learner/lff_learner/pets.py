@@ -219,33 +219,37 @@ class CEMPlanner:
 
 
 class Eq15Reward:
-    """[HDM20] Eq. 15 on the first three state components (the tip's position).
+    """[HDM20] Eq. 15 on the first ``n`` state components, ``n`` the reference's width (the
+    tip's position, 3; or the tip's and a second point's, 6); d from the first two.
 
     Parameters
     ----------
-    reference : x_ref at each step of the episode, shape (T, 3); steps beyond T use the last
+    reference : x_ref at each step of the episode, shape (T, n); steps beyond T use the last
     goal_xy : where the x-y distance d is measured from, shape (2,)
     eps : d threshold of the action penalty
-    position_weight : the diagonal of W_x, shape (3,) or a float
+    position_weight : the diagonal of W_x, shape (n,) or a float
     action_weight : W_u while d > eps (0.01)
     """
 
     def __init__(self, reference: np.ndarray, goal_xy: np.ndarray, *, eps: float,
                  position_weight: float | np.ndarray = 1.0, action_weight: float = 0.01) -> None:
-        ref = validation.float_array(reference, "reference", shape=(None, 3))
+        ref = validation.float_array(reference, "reference", ndim=2)
+        if ref.shape[1] < 2:
+            raise ValueError(f"reference: expected at least the tip's x and y per step, got "
+                             f"shape {ref.shape}")
         self.reference = torch.as_tensor(ref, dtype=torch.float32)
         self.goal = torch.as_tensor(validation.float_array(goal_xy, "goal_xy", shape=(2,)),
                                     dtype=torch.float32)
         self.eps = validation.positive(eps, "eps")
         self.position_weight = torch.as_tensor(
-            np.broadcast_to(np.asarray(position_weight, dtype=float), (3,)).copy(),
+            np.broadcast_to(np.asarray(position_weight, dtype=float), (ref.shape[1],)).copy(),
             dtype=torch.float32)
         self.action_weight = validation.positive(action_weight, "action_weight", allow_zero=True)
 
     def __call__(self, states: torch.Tensor, actions: torch.Tensor,
                  steps: torch.Tensor) -> torch.Tensor:
         ref = self.reference[torch.clamp(steps, max=self.reference.shape[0] - 1)]
-        error = ref - states[..., :3]
+        error = ref - states[..., :ref.shape[-1]]
         cost = torch.sum(error * error * self.position_weight, dim=-1)
         far = torch.linalg.norm(states[..., :2] - self.goal, dim=-1) > self.eps
         return -cost - torch.where(far, self.action_weight, 0.0) * actions[..., 2] ** 2

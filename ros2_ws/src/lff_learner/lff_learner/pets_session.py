@@ -16,7 +16,11 @@ uniformly random actions, as PETS starts: a model needs data before it can plan.
 State ``s`` [mm], shape (6,): the peg tip's offset from the hole's bottom (the tracked pose,
 what [HDM20]'s motion capture measured) and the flange's offset from where it is when the tip
 is at the bottom with the wrist at rest (the robot's own forward kinematics); their difference
-is the compliant wrist's deflection, without which the state would not be Markov.
+is the compliant wrist's deflection, without which the state would not be Markov. With
+``reference="pose"`` (:data:`~lff_learner.reference.REFERENCES`) the state is (9,): the tip,
+the peg's top (:func:`~lff_learner.reference.peg_top`, the tracked orientation as a point),
+the flange; the reference and the reward then follow the device's pose, the tip and the top
+([HDM20]'s state is "position and orientation"; this project's default follows the tip alone).
 """
 from __future__ import annotations
 
@@ -30,7 +34,8 @@ import torch
 
 from lff_common import validation
 from lff_learner.pets import CEMPlanner, CEMSettings, Ensemble, Eq15Reward
-from lff_learner.reference import CONDITIONS, Reference, fit_reference, load_device_demos
+from lff_learner.reference import (CONDITIONS, REFERENCES, Reference, fit_reference,
+                                   load_device_demos, peg_top)
 from lff_sim_bridge.kinematics import ArmKinematics, ResolvedRate
 from lff_sim_bridge.sim import Simulation
 from lff_sim_bridge.tasks.peg_in_hole import (FLANGE_TO_TIP, HOLE_BOTTOM, WRIST_PREFIX,
@@ -58,6 +63,8 @@ class PetsSettings:
     members, epochs : the ensemble's size (3) and training passes per episode
     cem : the planner's settings (300, 5, 100, H = 3, beta 0.9)
     pcgmm_sweeps : Gibbs sweeps of the PC-GMM fit
+    reference : what the reference and the reward follow, one of
+        :data:`~lff_learner.reference.REFERENCES` (``"tip"``; ``"pose"`` adds the peg's top)
     """
 
     episodes: int = 10
@@ -71,8 +78,10 @@ class PetsSettings:
     epochs: int = 50
     cem: CEMSettings = field(default_factory=CEMSettings)
     pcgmm_sweeps: int = 30
+    reference: str = "tip"
 
     def __post_init__(self) -> None:
+        validation.choice(self.reference, "reference", REFERENCES)
         validation.count(self.episodes, "episodes", minimum=1)
         validation.count(self.random_episodes, "random_episodes")
         validation.count(self.steps, "steps", minimum=1)
@@ -87,6 +96,23 @@ class PetsSettings:
     def servo_steps(self) -> int:
         """Servo periods per plan."""
         return int(round(self.servo_rate / self.control_rate))
+
+    @property
+    def state_dim(self) -> int:
+        """The state's size: 6 (tip, flange), 9 with the pose (tip, top, flange)."""
+        return 6 if self.reference == "tip" else 9
+
+
+def peg_state(tip: np.ndarray, quaternion: np.ndarray, flange: np.ndarray,
+              reference: str) -> np.ndarray:
+    """The state [mm] (module docstring) from the tracked tip [m] (3,) and its orientation
+    (w, x, y, z), and the flange's position [m] (3,) by forward kinematics."""
+    goal = np.asarray(HOLE_BOTTOM)
+    points = [tip - goal]
+    if reference == "pose":
+        points.append(peg_top(np.asarray(tip)[None], np.asarray(quaternion)[None])[0] - goal)
+    points.append(flange - goal - (0.0, 0.0, FLANGE_TO_TIP))
+    return np.concatenate(points) * MM
 
 
 @dataclass(frozen=True)
@@ -116,7 +142,8 @@ class EpisodeResult:
 def reference_for(condition: str, demo_bags: Sequence[str], settings: PetsSettings,
                   seed: int) -> Reference:
     """X_ref [m] of a condition: GMR of the PC-GMM on both kinds of demonstrations, on the
-    successful ones only, or (no demonstrations) the hole's bottom throughout."""
+    successful ones only, or (no demonstrations) the hole's bottom throughout (the tip alone
+    whatever ``settings.reference``: [HDM20]'s no-demo reward is the hole position's error)."""
     validation.choice(condition, "condition", CONDITIONS)
     times = np.arange(settings.steps + 1) / settings.control_rate
     if condition == "no_demo":
@@ -124,7 +151,8 @@ def reference_for(condition: str, demo_bags: Sequence[str], settings: PetsSettin
     demos = load_device_demos(demo_bags, task=TASK, robot=ROBOT)
     if condition == "success_only":
         demos = [d for d in demos if d.success]
-    return fit_reference(demos, times, seed=seed, n_sweeps=settings.pcgmm_sweeps)
+    return fit_reference(demos, times, seed=seed, n_sweeps=settings.pcgmm_sweeps,
+                         reference=settings.reference)
 
 
 class PetsAgent:
@@ -135,8 +163,8 @@ class PetsAgent:
     reference : X_ref [m] (world frame), one row per step
     settings : the session's
     seed : the ensemble's, the planner's and the exploration's seed
-    offset : delta of [HDM20] Sect. IV-A [m], shape (3,): the device-to-robot tip offset added
-        to the reference (0: the device's tip is the peg's tip by construction)
+    offset : delta of [HDM20] Sect. IV-A [m], shape (3,): the device-to-robot offset added to
+        every point of the reference (0: the device's tip is the peg's tip by construction)
     """
 
     def __init__(self, reference: Reference, settings: PetsSettings, seed: int,
@@ -144,9 +172,11 @@ class PetsAgent:
         self.settings = settings
         self.rng = np.random.default_rng(seed)
         torch.manual_seed(seed)
-        ref_mm = (reference.positions + np.asarray(offset) - np.asarray(HOLE_BOTTOM)) * MM
+        points = reference.positions.shape[1] // 3
+        ref_mm = (reference.positions + np.tile(np.asarray(offset) - np.asarray(HOLE_BOTTOM),
+                                                points)) * MM
         self.reward = Eq15Reward(ref_mm, np.zeros(2), eps=settings.eps)
-        self.model = Ensemble(6, 3, members=settings.members, seed=seed)
+        self.model = Ensemble(settings.state_dim, 3, members=settings.members, seed=seed)
         self.planner = CEMPlanner(self.model, self.reward, settings.action_bound,
                                   settings.cem, seed=seed)
         self.data: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
@@ -167,9 +197,9 @@ class PetsAgent:
         Raises
         ------
         ValueError
-            A state that is not 6 finite values.
+            A state that is not ``settings.state_dim`` finite values.
         """
-        state = validation.float_array(state, "state", shape=(6,))
+        state = validation.float_array(state, "state", shape=(self.settings.state_dim,))
         if self.exploring:
             return self.rng.uniform(-1.0, 1.0, 3) * self.settings.action_bound
         return self.planner.plan(state, step)
@@ -204,11 +234,10 @@ class PegWorld:
                                           period=1.0 / settings.servo_rate)
 
     def state(self) -> np.ndarray:
-        """The state [mm], shape (6,) (module docstring)."""
-        tip, _ = self.sim.tracked_pose()
+        """The state [mm], shape (settings.state_dim,) (module docstring)."""
+        tip, quaternion = self.sim.tracked_pose()
         flange, _ = self.kinematics.pose(self.sim.joint_state().position)
-        goal = np.asarray(HOLE_BOTTOM)
-        return np.concatenate([tip - goal, flange - goal - (0.0, 0.0, FLANGE_TO_TIP)]) * MM
+        return peg_state(tip, quaternion, flange, self.settings.reference)
 
     def error(self) -> np.ndarray:
         """The tip's x-y-z error from the hole's bottom [mm], shape (3,)."""
@@ -279,7 +308,8 @@ def run_session(condition: str, demo_bags: Sequence[str], *, seed: int,
                                time.perf_counter() - t0,
                                note=outcome.note if outcome is not None else "",
                                tilt=world.tilt(),
-                               deflection=tuple(float(v) for v in states[-1, :3] - states[-1, 3:]),
+                               deflection=tuple(float(v)
+                                                for v in states[-1, :3] - states[-1, -3:]),
                                push=float(last_second.mean()) if last_second.size else math.nan)
         results.append(result)
         if on_episode is not None:

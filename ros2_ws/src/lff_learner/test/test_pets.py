@@ -10,7 +10,11 @@ import torch
 from lff_common.bags import (BagError, DemoInfoData, POSE_STAMPED_TYPE, TRACKED_POSE_TOPIC,
                              BagRecorder, demo_info_message, pose_stamped_message)
 from lff_learner.pets import CEMPlanner, CEMSettings, Ensemble, Eq15Reward
-from lff_learner.reference import DeviceDemo, fit_reference, load_device_demos, lowpass
+from lff_learner.config import PETS
+from lff_learner.pets_session import PetsSettings, peg_state
+from lff_learner.reference import (REFERENCES, DeviceDemo, fit_reference, load_device_demos,
+                                   lowpass, peg_top)
+from lff_sim_bridge.tasks.peg_in_hole import FLANGE_TO_TIP, HOLE_BOTTOM, PEG_LENGTH
 
 torch.set_num_threads(1)
 
@@ -63,6 +67,32 @@ def test_eq15_reward_terms():
         CEMSettings(candidates=10, elites=20)
 
 
+def test_eq15_reward_on_a_pose_weighs_both_points():
+    reference = np.array([[0.0, 0.0, 0.0, 0.0, 0.0, 50.0]])        # tip, top: upright
+    reward = Eq15Reward(reference, np.zeros(2), eps=2.0)
+    tilted = np.array([[[0.0, 0.0, 0.0, 3.0, 0.0, 49.9, 7.0, 7.0, 7.0]]])  # flange ignored
+    r = reward.numpy(tilted, np.zeros((1, 1, 3)), np.array([0]))
+    assert r[0, 0] == pytest.approx(-(9.0 + 0.01), rel=1e-5)
+
+
+def test_peg_top_and_the_pose_state():
+    angle = 0.2                                           # about x: the axis leans to -y
+    q = np.array([[math.cos(angle / 2), math.sin(angle / 2), 0.0, 0.0]])
+    tip = np.array([[0.5, 0.1, 0.12]])
+    top = peg_top(tip, q)[0]
+    assert top == pytest.approx(tip[0] + PEG_LENGTH * np.array(
+        [0.0, -math.sin(angle), math.cos(angle)]))
+    goal = np.asarray(HOLE_BOTTOM)
+    flange = goal + (0.0, 0.0, FLANGE_TO_TIP)
+    upright = peg_state(goal, np.array([1.0, 0, 0, 0]), flange, "pose")
+    assert upright == pytest.approx([0, 0, 0, 0, 0, PEG_LENGTH * 1000, 0, 0, 0], abs=1e-9)
+    assert peg_state(goal, q[0], flange, "tip") == pytest.approx(np.zeros(6), abs=1e-9)
+    assert PetsSettings(reference="pose").state_dim == 9
+    with pytest.raises(ValueError, match="reference"):
+        PetsSettings(reference="orientation")
+    assert PETS.params["reference"].choices == REFERENCES
+
+
 def test_lowpass_is_zero_phase():
     t = np.arange(0, 10, 0.2)
     slow = np.sin(2 * np.pi * 0.2 * t)[:, None]
@@ -78,7 +108,10 @@ def _demo(kind_success, offset, seed):
     t = np.arange(0, 10, 0.2)
     s = np.clip(t / 8.0, 0, 1)
     path = np.column_stack([offset * s, -0.03 * (1 - s), 0.04 * (1 - s)])
-    return DeviceDemo(t, path + rng.normal(0, 2e-4, path.shape), kind_success, "", f"d{seed}")
+    path = path + rng.normal(0, 2e-4, path.shape)
+    tilt = 0.2 * np.exp(-((t - 3.0) / 1.5) ** 2) * (1.0 if kind_success else 0.0)
+    tops = path + PEG_LENGTH * np.column_stack([np.zeros_like(t), -np.sin(tilt), np.cos(tilt)])
+    return DeviceDemo(t, path, tops, kind_success, "", f"d{seed}")
 
 
 def test_reference_follows_success_components_only():
@@ -91,6 +124,19 @@ def test_reference_follows_success_components_only():
     assert np.all(np.abs(ref.positions[late, 0]) < 0.005)  # not pulled to the overshoots
     with pytest.raises(ValueError, match="successful"):
         fit_reference(demos[2:], times, seed=0)
+
+
+def test_a_pose_reference_follows_the_successful_tilt():
+    demos = [_demo(True, 0.0, 1), _demo(True, 0.0, 2),
+             _demo(False, 0.015, 3), _demo(False, -0.015, 4)]
+    times = np.arange(0, 10, 0.2)
+    ref = fit_reference(demos, times, seed=0, n_sweeps=8, reference="pose")
+    assert ref.positions.shape == (times.size, 6)
+    lean = ref.positions[:, 4] - ref.positions[:, 1]      # top minus tip in y [m]
+    assert lean[np.argmin(np.abs(times - 3.0))] < -0.005  # leaning at 3 s as they did
+    assert abs(lean[-1]) < 0.002                          # upright at the end
+    with pytest.raises(ValueError, match="reference"):
+        fit_reference(demos, times, seed=0, reference="orientation")
 
 
 def _bag(path, info):

@@ -39,13 +39,12 @@ from lff_common.ros.qos import profile
 from lff_common.ros.startup import run_once
 from lff_learner.config import PETS
 from lff_learner.pets import CEMSettings
-from lff_learner.pets_session import MM, PetsAgent, PetsSettings, reference_for
+from lff_learner.pets_session import MM, PetsAgent, PetsSettings, peg_state, reference_for
 from lff_msgs.msg import TrialOutcome
 from lff_msgs.srv import ResetSim
 from lff_sim_bridge.kinematics import ArmKinematics, ResolvedRate
 from lff_sim_bridge.robot import load_robot
-from lff_sim_bridge.tasks.peg_in_hole import (FLANGE_TO_TIP, HOLE_BOTTOM, START_JOINTS,
-                                              WORKSPACE)
+from lff_sim_bridge.tasks.peg_in_hole import START_JOINTS, WORKSPACE
 
 WAIT = 10.0
 """Seconds to wait for a state, a reset or an outcome before the session gives up."""
@@ -60,7 +59,7 @@ class PetsNode(Node):
         self.settings = PetsSettings(
             episodes=c.episodes, random_episodes=c.random_episodes, control_rate=c.control_rate,
             servo_rate=c.servo_rate, steps=c.steps, action_bound=c.action_bound, eps=c.eps,
-            epochs=c.epochs, pcgmm_sweeps=c.pcgmm_sweeps,
+            epochs=c.epochs, pcgmm_sweeps=c.pcgmm_sweeps, reference=c.reference,
             cem=CEMSettings(candidates=c.candidates, iterations=c.iterations, elites=c.elites,
                             horizon=c.horizon))
         self.robot = load_robot("ur5")
@@ -70,7 +69,7 @@ class PetsNode(Node):
                                           period=1.0 / c.servo_rate)
         self._lock = threading.Condition()
         self._state: tuple[int, np.ndarray] | None = None
-        self._poses: dict[int, np.ndarray] = {}
+        self._poses: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         self._outcome: Any = None
         self._reset = self.create_client(ResetSim, interfaces.endpoint(c.sim_node, "reset"))
         self._command = self.create_publisher(Float64MultiArray, c.command_topic,
@@ -96,9 +95,10 @@ class PetsNode(Node):
             self._lock.notify_all()
 
     def _on_pose(self, msg: PoseStamped) -> None:
-        p = msg.pose.position
+        p, o = msg.pose.position, msg.pose.orientation
         with self._lock:
-            self._poses[stamp_ns(msg.header.stamp)] = np.array([p.x, p.y, p.z])
+            self._poses[stamp_ns(msg.header.stamp)] = (np.array([p.x, p.y, p.z]),
+                                                       np.array([o.w, o.x, o.y, o.z]))
             if len(self._poses) > 100:
                 self._poses.pop(next(iter(self._poses)))
             self._lock.notify_all()
@@ -111,8 +111,9 @@ class PetsNode(Node):
     # -- the session (run_once's thread) ----------------------------------------------------
 
     def _next_state(self, after: int, start: np.ndarray | None = None
-                    ) -> tuple[int, np.ndarray, np.ndarray]:
-        """The first joint state newer than ``after`` with its pose: (stamp, q, tip); with
+                    ) -> tuple[int, np.ndarray, tuple[np.ndarray, np.ndarray]]:
+        """The first joint state newer than ``after`` with its pose: (stamp, q, (tip,
+        quaternion)); with
         ``start``, the first one at those joint positions (a reset's start state: states the
         sim published before it handled the reset are not it)."""
         def ready() -> bool:
@@ -128,10 +129,9 @@ class PetsNode(Node):
             stamp, q = self._state
             return stamp, q, self._poses[stamp]
 
-    def _state_vector(self, q: np.ndarray, tip: np.ndarray) -> np.ndarray:
+    def _state_vector(self, q: np.ndarray, pose: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
         flange, _ = self.kinematics.pose(q)
-        goal = np.asarray(HOLE_BOTTOM)
-        return np.concatenate([tip - goal, flange - goal - (0.0, 0.0, FLANGE_TO_TIP)]) * MM
+        return peg_state(*pose, flange, self.settings.reference)
 
     def _episode(self, agent: PetsAgent, episode: int) -> tuple[np.ndarray, np.ndarray, Any]:
         with self._lock:
@@ -146,12 +146,12 @@ class PetsNode(Node):
         servo_steps, step = self.settings.servo_steps, 0
         start = np.array(reply.position)
         while True:
-            stamp, q, tip = self._next_state(last, start if step == 0 else None)
+            stamp, q, pose = self._next_state(last, start if step == 0 else None)
             last = stamp
             with self._lock:
                 outcome = self._outcome if (self._outcome is not None
                                             and self._outcome.trial_id == episode) else None
-            state = self._state_vector(q, tip)
+            state = self._state_vector(q, pose)
             if step % servo_steps == 0:
                 states.append(state)
                 if outcome is not None or len(actions) == self.settings.steps:

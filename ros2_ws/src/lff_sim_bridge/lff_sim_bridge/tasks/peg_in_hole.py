@@ -46,6 +46,9 @@ HOLE_DEPTH = 0.02
 """The hole's depth [m]: its bottom is the floor plate's top face at 0.11."""
 PEG_RADIUS = 0.005
 """The peg's radius [m] (soft_wrist.xml)."""
+PEG_LENGTH = 0.05
+"""The peg's length [m] (soft_wrist.xml; the teaching device's peg is the same): its top is
+this far above its tip along the tracked frame's z axis."""
 BORE_WEDGES = 32
 """Convex wedges around the bore: the polygon's corners lie 0.5 % of the radius (25 um)
 outside the hole's circle."""
