@@ -15,7 +15,8 @@ absolute x-y-z error (norm) and z error at the end of each learning episode over
 with their standard deviations. ``reference=pose`` makes the references and the reward follow
 the device's pose (the tip and the peg's top) instead of the tip alone
 (:class:`~lff_learner.pets_session.PetsSettings`). Job keys: ``<condition>-s<seed>``, with
-``reference=pose`` ``<condition>-pose-s<seed>``.
+``reference=pose`` ``<condition>-pose-s<seed>``, with another ``force_limit`` (the protective
+stop, 150 N) ``<condition>-f<N>-s<seed>``.
 """
 from __future__ import annotations
 
@@ -31,6 +32,8 @@ from .table import Table
 
 CONDITIONS = ("success_failure", "success_only", "no_demo")
 REFERENCES = ("tip", "pose")
+FORCE_LIMIT = 150.0
+"""PetsSettings.force_limit's default [N]."""
 """lff_learner.reference.REFERENCES (not imported here: the job imports the learner)."""
 PAPER = {"success_failure": "8/10", "success_only": "5/10", "no_demo": "0/10"}
 LABELS = {"success_failure": "success and failure", "success_only": "success only",
@@ -43,13 +46,14 @@ def _default_bags() -> str:
 
 def run_job(params: dict, rng_seed: Any) -> dict:
     """One PETS session; ``params``: condition, seed, episodes, bags (a directory), reference
-    (absent: ``tip``). The session's seed is the replication seed, the same for the three
+    (absent: ``tip``), force_limit (absent: :data:`FORCE_LIMIT`). The session's seed is the replication seed, the same for the three
     conditions (paired sessions, as [HDM20]'s 10 seeds), so ``rng_seed`` is not used."""
     from lff_learner.pets_session import PetsSettings, run_session
 
     bags = sorted(str(p) for p in Path(params["bags"]).iterdir() if p.is_dir())
     settings = PetsSettings(episodes=params["episodes"],
-                            reference=params.get("reference", "tip"))
+                            reference=params.get("reference", "tip"),
+                            force_limit=params.get("force_limit", FORCE_LIMIT))
     results = run_session(params["condition"], bags, seed=params["seed"], settings=settings)
     return {"episodes": [{"index": r.index, "explore": r.explore, "success": r.success,
                           "failure_mode": r.failure_mode, "error": list(r.error),
@@ -70,9 +74,15 @@ def make_jobs(options: dict[str, Any], seeds: list[int]) -> Iterator[tuple[str, 
         raise ExperimentError(f"option 'reference' must be one of {', '.join(REFERENCES)}; "
                               f"got {options['reference']!r}")
     bags = options["bags"] or _default_bags()
-    # The default's jobs carry no reference, so runs made before the option stay valid.
-    extra = {} if options["reference"] == "tip" else {"reference": options["reference"]}
-    tag = "".join(f"-{v}" for v in extra.values())
+    if not options["force_limit"] > 0:
+        raise ExperimentError(f"option 'force_limit' must be > 0 N, got {options['force_limit']}")
+    # Options at their defaults stay out of the jobs' params and keys.
+    extra = {}
+    if options["reference"] != "tip":
+        extra["reference"] = options["reference"]
+    if options["force_limit"] != FORCE_LIMIT:
+        extra["force_limit"] = float(options["force_limit"])
+    tag = "".join(f"-{v}" if k == "reference" else f"-f{v:g}" for k, v in extra.items())
     for condition in conditions:
         for seed in seeds:
             yield f"{condition}{tag}-s{seed}", {"condition": condition, "seed": seed,
@@ -125,6 +135,8 @@ EXPERIMENT = register(Experiment(
              "episodes": Option(10, "learning episodes per session ([HDM20]: 10)"),
              "reference": Option("tip", "what the references and the reward follow: tip, or "
                                         "pose (the tip and the peg's top)"),
+             "force_limit": Option(FORCE_LIMIT, "the controller's protective stop on the tool "
+                                                "force [N]"),
              "bags": Option("", "directory of the device demonstrations (default: "
                                 "$LFF_ROOT/bags/peg_in_hole)")},
     default_seeds=10,

@@ -30,6 +30,9 @@
     epochs: 50
     # Gibbs sweeps of the PC-GMM
     pcgmm_sweeps: 30
+    # the protective stop: an episode ends when the tool force estimated from the joint efforts
+    # exceeds this (a UR5's default safety limit) [N]
+    force_limit: 150.0
     # what the reference and the reward follow: the tip's position, or the device's pose (tip and
     # peg top) (one of: tip, pose)
     reference: tip

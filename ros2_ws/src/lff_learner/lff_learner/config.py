@@ -194,6 +194,9 @@ PETS = params.ParameterTable("pets", [
                   above=0.0),
     params.integer("epochs", 50, "ensemble training passes per episode", minimum=1),
     params.integer("pcgmm_sweeps", 30, "Gibbs sweeps of the PC-GMM", minimum=1),
+    params.double("force_limit", 150.0, "the protective stop: an episode ends when the tool "
+                  "force estimated from the joint efforts exceeds this (a UR5's default safety "
+                  "limit)", unit="N", above=0.0),
     params.string("reference", "tip", "what the reference and the reward follow: the tip's "
                   "position, or the device's pose (tip and peg top)", choices=("tip", "pose")),
     params.integer("candidates", 300, "CEM candidates I", minimum=2),

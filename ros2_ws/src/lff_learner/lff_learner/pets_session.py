@@ -9,8 +9,9 @@ An episode: the robot starts at the task's start; every control period (``contro
 [HDM20]: 5 Hz) the agent reads the state and plans a flange velocity ``u`` [mm/s] (|u_i| <=
 ``action_bound``); the servo maps it onto the UR5's joints every servo period
 (``servo_rate``, 100 Hz, :meth:`~lff_sim_bridge.kinematics.ResolvedRate.for_arm`, the
-flange's orientation held) until the next plan. It ends at the task monitor's verdict or after
-``steps`` plans (10 s). Before the learning episodes, ``random_episodes`` (1) explore with
+flange's orientation held) until the next plan. It ends at the task monitor's verdict, after ``steps``
+plans (10 s), or at the controller's own protective stop: the tool force, estimated from the
+joints' efforts as a UR controller does (:class:`ToolForceLimit`), above ``force_limit``. Before the learning episodes, ``random_episodes`` (1) explore with
 uniformly random actions, as PETS starts: a model needs data before it can plan.
 
 State ``s`` [mm], shape (6,): the peg tip's offset from the hole's bottom (the tracked pose,
@@ -27,7 +28,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Callable, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 import torch
@@ -38,10 +39,13 @@ from lff_learner.reference import (CONDITIONS, REFERENCES, Reference, fit_refere
                                    load_device_demos, peg_top)
 from lff_sim_bridge.kinematics import ArmKinematics, ResolvedRate
 from lff_sim_bridge.sim import Simulation
+from lff_sim_bridge.task import Outcome
 from lff_sim_bridge.tasks.peg_in_hole import (FLANGE_TO_TIP, HOLE_BOTTOM, WRIST_PREFIX,
                                               PegInHole)
 
 TASK = "peg_in_hole"
+PROTECTIVE_STOP = "protective_stop"
+"""The failure mode of an episode the controller's force limit ended."""
 PEG_BODY = WRIST_PREFIX + "peg"
 ROBOT = "ur5"
 MM = 1000.0
@@ -63,6 +67,7 @@ class PetsSettings:
     members, epochs : the ensemble's size (3) and training passes per episode
     cem : the planner's settings (300, 5, 100, H = 3, beta 0.9)
     pcgmm_sweeps : Gibbs sweeps of the PC-GMM fit
+    force_limit : the protective stop's tool force [N] (150: a UR5's default safety limit)
     reference : what the reference and the reward follow, one of
         :data:`~lff_learner.reference.REFERENCES` (``"tip"``; ``"pose"`` adds the peg's top)
     """
@@ -78,6 +83,7 @@ class PetsSettings:
     epochs: int = 50
     cem: CEMSettings = field(default_factory=CEMSettings)
     pcgmm_sweeps: int = 30
+    force_limit: float = 150.0
     reference: str = "tip"
 
     def __post_init__(self) -> None:
@@ -87,6 +93,7 @@ class PetsSettings:
         validation.count(self.steps, "steps", minimum=1)
         validation.positive(self.action_bound, "action_bound")
         validation.positive(self.eps, "eps")
+        validation.positive(self.force_limit, "force_limit")
         ratio = self.servo_rate / validation.positive(self.control_rate, "control_rate")
         if abs(ratio - round(ratio)) > 1e-9 or ratio < 1:
             raise ValueError(f"servo_rate must be a whole multiple of control_rate, got "
@@ -101,6 +108,40 @@ class PetsSettings:
     def state_dim(self) -> int:
         """The state's size: 6 (tip, flange), 9 with the pose (tip, top, flange)."""
         return 6 if self.reference == "tip" else 9
+
+
+class ToolForceLimit:
+    """The protective stop on the force at the flange, from the robot's own measurements.
+
+    The force is :meth:`~lff_sim_bridge.kinematics.ArmKinematics.external_wrench` less its
+    value at the tare (the episode's start, out of contact: what the wrist, gripper and peg
+    weigh), so the robot's model need not know its payload.
+
+    Parameters
+    ----------
+    kinematics : the arm at its flange
+    limit : the largest force magnitude [N]
+    """
+
+    def __init__(self, kinematics: ArmKinematics, limit: float) -> None:
+        self.kinematics = kinematics
+        self.limit = validation.positive(limit, "limit")
+        self._tare = np.zeros(3)
+
+    def tare(self, q: np.ndarray, effort: np.ndarray) -> None:
+        """Zero the estimate at joint positions ``q`` [rad] and efforts [N m] out of contact."""
+        self._tare = self.kinematics.external_wrench(q, effort)[:3]
+
+    def force(self, q: np.ndarray, effort: np.ndarray) -> np.ndarray:
+        """The force on the flange [N], shape (3,), world frame."""
+        return self.kinematics.external_wrench(q, effort)[:3] - self._tare
+
+    def check(self, q: np.ndarray, effort: np.ndarray) -> str:
+        """Why the robot must stop ("" when it need not)."""
+        magnitude = float(np.linalg.norm(self.force(q, effort)))
+        if magnitude > self.limit:
+            return f"protective stop: tool force {magnitude:.0f} N over the {self.limit:g} N limit"
+        return ""
 
 
 def peg_state(tip: np.ndarray, quaternion: np.ndarray, flange: np.ndarray,
@@ -232,6 +273,9 @@ class PegWorld:
         _, rotation = self.kinematics.pose(self.sim.joint_state().position)
         self.servo = ResolvedRate.for_arm(self.kinematics, rotation,
                                           period=1.0 / settings.servo_rate)
+        self.force_limit = ToolForceLimit(self.kinematics, settings.force_limit)
+        self.stop = ""
+        """The protective stop's reason in the current episode ("" none)."""
 
     def state(self) -> np.ndarray:
         """The state [mm], shape (settings.state_dim,) (module docstring)."""
@@ -250,17 +294,37 @@ class PegWorld:
 
     def reset(self) -> np.ndarray:
         self.sim.reset()
+        joints = self.sim.joint_state()
+        self.force_limit.tare(joints.position, joints.effort)
+        self.stop = ""
         return self.state()
+
+    @property
+    def ended(self) -> bool:
+        """The episode is over: the monitor's verdict or the protective stop."""
+        return bool(self.stop) or self.sim.outcome() is not None
 
     def step(self, action: np.ndarray) -> np.ndarray:
         """Hold the flange velocity ``action`` [mm/s] for one control period."""
         velocity = np.asarray(action, dtype=float) / MM
         for _ in range(self.settings.servo_steps):
             q = self.sim.joint_state().position
-            self.sim.step(self.servo.joint_velocity(q, velocity))
-            if self.sim.outcome() is not None:
+            joints = self.sim.step(self.servo.joint_velocity(q, velocity))
+            self.stop = self.force_limit.check(joints.position, joints.effort)
+            if self.ended:
                 break
         return self.state()
+
+
+def episode_verdict(outcome: Outcome | Any | None, stop: str) -> tuple[bool, str, str]:
+    """(success, failure mode, note) of an episode from the task monitor's verdict (a sim
+    :class:`~lff_sim_bridge.task.Outcome` or an lff_msgs/TrialOutcome: its ``success``,
+    ``failure_mode`` and ``note``) and the protective stop's reason: the monitor's when it
+    judged (an inserted peg is inserted), else ``protective_stop`` when the robot stopped, else
+    not judged ("")."""
+    if outcome is not None:
+        return outcome.success, outcome.failure_mode, outcome.note
+    return False, PROTECTIVE_STOP if stop else "", stop
 
 
 def run_episode(agent: PetsAgent, world: PegWorld) -> tuple[np.ndarray, np.ndarray]:
@@ -272,7 +336,7 @@ def run_episode(agent: PetsAgent, world: PegWorld) -> tuple[np.ndarray, np.ndarr
         action = agent.act(states[-1], step)
         actions.append(action)
         states.append(world.step(action))
-        if world.sim.outcome() is not None:
+        if world.ended:
             break
     return np.array(states), np.array(actions).reshape(-1, 3)
 
@@ -299,14 +363,13 @@ def run_session(condition: str, demo_bags: Sequence[str], *, seed: int,
         explore = agent.exploring
         states, actions = run_episode(agent, world)
         outcome = world.sim.outcome()
+        success, failure_mode, note = episode_verdict(outcome, world.stop)
         error = world.error()
         mse = agent.end_episode(states, actions)
         last_second = actions[-int(settings.control_rate):, 2]
-        result = EpisodeResult(index, explore, bool(outcome is not None and outcome.success),
-                               outcome.failure_mode if outcome is not None else "",
+        result = EpisodeResult(index, explore, success, failure_mode,
                                tuple(float(v) for v in error), len(actions), mse,
-                               time.perf_counter() - t0,
-                               note=outcome.note if outcome is not None else "",
+                               time.perf_counter() - t0, note=note,
                                tilt=world.tilt(),
                                deflection=tuple(float(v)
                                                 for v in states[-1, :3] - states[-1, -3:]),

@@ -11,7 +11,9 @@ from lff_common.bags import (BagError, DemoInfoData, POSE_STAMPED_TYPE, TRACKED_
                              BagRecorder, demo_info_message, pose_stamped_message)
 from lff_learner.pets import CEMPlanner, CEMSettings, Ensemble, Eq15Reward
 from lff_learner.config import PETS
-from lff_learner.pets_session import PetsSettings, peg_state
+import mujoco
+
+from lff_learner.pets_session import PROTECTIVE_STOP, PegWorld, PetsSettings, peg_state
 from lff_learner.reference import (REFERENCES, DeviceDemo, fit_reference, load_device_demos,
                                    lowpass, peg_top)
 from lff_sim_bridge.tasks.peg_in_hole import FLANGE_TO_TIP, HOLE_BOTTOM, PEG_LENGTH
@@ -165,3 +167,36 @@ def test_device_bags_of_the_wrong_robot_or_without_a_label_are_refused(tmp_path)
                     info)
         with pytest.raises(BagError, match=reason):
             load_device_demos([path], task="peg_in_hole", robot="ur5")
+
+
+def _contact_force_on_peg(world):
+    model, data = world.sim.model, world.sim.data
+    peg = model.geom("wrist/peg").id
+    total, f6 = np.zeros(3), np.zeros(6)
+    for k in range(data.ncon):
+        contact = data.contact[k]
+        if peg in (contact.geom1, contact.geom2):
+            mujoco.mj_contactForce(model, data, k, f6)
+            sign = 1.0 if contact.geom2 == peg else -1.0
+            total += sign * contact.frame.reshape(3, 3).T @ f6[:3]
+    return total
+
+
+def test_pressing_the_peg_onto_the_block_ends_in_the_protective_stop():
+    world = PegWorld(PetsSettings(force_limit=150.0))
+    world.reset()
+    pressed = []
+    for _ in range(15):                                   # 3 s straight down at 20 mm/s
+        world.step(np.array([0.0, 0.0, -20.0]))
+        joints = world.sim.joint_state()
+        true = _contact_force_on_peg(world)
+        if np.linalg.norm(true) > 20.0:
+            estimate = world.force_limit.force(joints.position, joints.effort)
+            pressed.append((np.linalg.norm(estimate), np.linalg.norm(true)))
+        if world.ended:
+            break
+    assert world.stop.startswith("protective stop") and world.sim.outcome() is None
+    estimate, true = np.array(pressed).T
+    assert np.all(np.abs(estimate - true) <= 0.1 * true + 2.0)   # the robot's own estimate
+    assert 150.0 < estimate[-1] < 300.0                    # stopped as the limit was passed
+    assert PROTECTIVE_STOP == "protective_stop"

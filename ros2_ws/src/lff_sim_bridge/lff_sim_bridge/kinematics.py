@@ -10,8 +10,9 @@ Cartesian controller sits on (MoveIt Servo's role on a real UR5).
 
 - :class:`Kinematics`: forward kinematics and site Jacobians (MuJoCo's ``mj_kinematics`` and
   ``mj_jacSite`` on a private copy of the model), mimic joints followed.
-- :class:`ArmKinematics`: one site of a serial arm: its pose and Jacobian at ``q``, and inverse
-  kinematics.
+- :class:`ArmKinematics`: one site of a serial arm: its pose and Jacobian at ``q``, inverse
+  kinematics, and the wrench on the site estimated from the joints' efforts (what a UR
+  controller computes from its joint currents for its force limit).
 - :class:`ResolvedRate`: a site's linear velocity to joint velocities, orientation held, within
   the model's limits; one law for every controller here, with two ways of keeping the position
   limits (``limits``): ``"freeze"`` (joints near a limit frozen and the rest solved again, with
@@ -138,6 +139,35 @@ class ArmKinematics(Kinematics):
         """The site's Jacobian at ``q``, shape (6, n): linear [m/rad] over angular [1]."""
         self.set_position(q)
         return self.site_jacobian(self.site, self.robot.joint_names)
+
+    def external_wrench(self, q: Sequence[float] | np.ndarray,
+                        effort: Sequence[float] | np.ndarray) -> np.ndarray:
+        """The wrench the surroundings apply at the site [N; N m], shape (6,), world frame,
+        estimated quasi-statically from the joints' efforts: ``-(J^T)^+ (tau - g(q))``.
+
+        ``g(q)`` is the gravity compensation of the robot's own model (its bodies'
+        ``gravcomp``, routed through the actuators like the efforts reported); what the robot
+        carries beyond its model (a tool, a wrist) adds its weight, a constant in the world
+        frame that a caller tares. Accelerations and joint friction are neglected: the estimate
+        is meant for slow motion in contact.
+
+        Parameters
+        ----------
+        q : joint positions [rad], shape (n,)
+        effort : joint efforts [N m], shape (n,), as /joint_states reports them
+
+        Raises
+        ------
+        ValueError
+            Wrong shapes or non-finite values (naming the argument).
+        """
+        tau = validation.float_array(effort, "effort", shape=(self.n_joints,))
+        self.set_position(q)
+        self._data.qvel[:] = 0.0
+        mujoco.mj_forward(self._model, self._data)
+        jac = self.site_jacobian(self.site, self.robot.joint_names)
+        residual = tau - self._data.qfrc_gravcomp[self._dadr]
+        return -np.linalg.lstsq(jac.T, residual, rcond=None)[0]
 
     def inverse(self, position: Sequence[float] | np.ndarray, rotation: np.ndarray,
                 q0: Sequence[float] | np.ndarray, *, tol: float = 1e-9,

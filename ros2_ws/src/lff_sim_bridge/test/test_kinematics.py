@@ -106,3 +106,15 @@ def test_bad_arguments_are_refused_naming_the_field():
         rate.joint_velocity(q0, [0.0, np.inf, 0.0])
     with pytest.raises(ValueError, match="position"):
         rate.joint_velocity(q0[:5], [0.0, 0.0, 0.0])
+
+
+def test_the_external_wrench_is_the_force_that_the_efforts_balance():
+    rng = np.random.default_rng(3)
+    q = np.array([START_JOINTS[j] for j in UR5.robot.joint_names]) + rng.normal(0, 0.2, 6)
+    wrench = np.array([5.0, -20.0, 80.0, 1.0, 0.5, -2.0])      # N, N m on the flange
+    resting = UR5.external_wrench(q, np.zeros(6))             # -(J^T)^+ (0 - g): gravity alone
+    jac = UR5.jacobian(q)
+    effort = -jac.T @ (wrench - resting)                      # what holding it takes beyond that
+    assert UR5.external_wrench(q, effort) == pytest.approx(wrench, abs=1e-6)
+    with pytest.raises(ValueError, match="effort"):
+        UR5.external_wrench(q, np.zeros(5))

@@ -17,7 +17,8 @@ next reset puts the robot back, and the node waits for the reset's start state).
 
 A state that cannot be used (a non-finite joint position or pose, a tip outside the task's
 workspace) is not answered with a command: the episode ends there, logged, and the node goes on
-with the next one. Plans that are not finite are replaced by zero velocity (logged).
+with the next one. So does a state whose tool force, estimated from the joint efforts, exceeds
+``force_limit`` (the protective stop, ``failure_mode`` ``protective_stop``). Plans that are not finite are replaced by zero velocity (logged).
 """
 from __future__ import annotations
 
@@ -39,7 +40,8 @@ from lff_common.ros.qos import profile
 from lff_common.ros.startup import run_once
 from lff_learner.config import PETS
 from lff_learner.pets import CEMSettings
-from lff_learner.pets_session import MM, PetsAgent, PetsSettings, peg_state, reference_for
+from lff_learner.pets_session import (MM, PetsAgent, PetsSettings, ToolForceLimit,
+                                      episode_verdict, peg_state, reference_for)
 from lff_msgs.msg import TrialOutcome
 from lff_msgs.srv import ResetSim
 from lff_sim_bridge.kinematics import ArmKinematics, ResolvedRate
@@ -60,6 +62,7 @@ class PetsNode(Node):
             episodes=c.episodes, random_episodes=c.random_episodes, control_rate=c.control_rate,
             servo_rate=c.servo_rate, steps=c.steps, action_bound=c.action_bound, eps=c.eps,
             epochs=c.epochs, pcgmm_sweeps=c.pcgmm_sweeps, reference=c.reference,
+            force_limit=c.force_limit,
             cem=CEMSettings(candidates=c.candidates, iterations=c.iterations, elites=c.elites,
                             horizon=c.horizon))
         self.robot = load_robot("ur5")
@@ -67,8 +70,9 @@ class PetsNode(Node):
         q0 = np.array([START_JOINTS[j] for j in self.robot.joint_names])
         self.servo = ResolvedRate.for_arm(self.kinematics, self.kinematics.pose(q0)[1],
                                           period=1.0 / c.servo_rate)
+        self.force_limit = ToolForceLimit(self.kinematics, c.force_limit)
         self._lock = threading.Condition()
-        self._state: tuple[int, np.ndarray] | None = None
+        self._state: tuple[int, np.ndarray, np.ndarray] | None = None
         self._poses: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         self._outcome: Any = None
         self._reset = self.create_client(ResetSim, interfaces.endpoint(c.sim_node, "reset"))
@@ -87,11 +91,13 @@ class PetsNode(Node):
 
     def _on_state(self, msg: JointState) -> None:
         try:
-            q = np.array([msg.position[list(msg.name).index(j)] for j in self.robot.joint_names])
-        except ValueError:
+            index = [list(msg.name).index(j) for j in self.robot.joint_names]
+            q = np.array([msg.position[i] for i in index])
+            effort = np.array([msg.effort[i] for i in index])
+        except (ValueError, IndexError):  # a joint or its effort missing: not this robot's
             return
         with self._lock:
-            self._state = (stamp_ns(msg.header.stamp), q)
+            self._state = (stamp_ns(msg.header.stamp), q, effort)
             self._lock.notify_all()
 
     def _on_pose(self, msg: PoseStamped) -> None:
@@ -111,8 +117,8 @@ class PetsNode(Node):
     # -- the session (run_once's thread) ----------------------------------------------------
 
     def _next_state(self, after: int, start: np.ndarray | None = None
-                    ) -> tuple[int, np.ndarray, tuple[np.ndarray, np.ndarray]]:
-        """The first joint state newer than ``after`` with its pose: (stamp, q, (tip,
+                    ) -> tuple[int, np.ndarray, np.ndarray, tuple[np.ndarray, np.ndarray]]:
+        """The first joint state newer than ``after`` with its pose: (stamp, q, effort, (tip,
         quaternion)); with
         ``start``, the first one at those joint positions (a reset's start state: states the
         sim published before it handled the reset are not it)."""
@@ -126,14 +132,17 @@ class PetsNode(Node):
             ok = self._lock.wait_for(ready, timeout=WAIT)
             if not ok:
                 raise PeerError(f"no new state with its pose from the sim within {WAIT} s")
-            stamp, q = self._state
-            return stamp, q, self._poses[stamp]
+            stamp, q, effort = self._state
+            return stamp, q, effort, self._poses[stamp]
 
     def _state_vector(self, q: np.ndarray, pose: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
         flange, _ = self.kinematics.pose(q)
         return peg_state(*pose, flange, self.settings.reference)
 
-    def _episode(self, agent: PetsAgent, episode: int) -> tuple[np.ndarray, np.ndarray, Any]:
+    def _episode(self, agent: PetsAgent, episode: int
+                 ) -> tuple[np.ndarray, np.ndarray, Any, str]:
+        """One episode: (states, actions, the sim's outcome or None, the protective stop's
+        reason or "")."""
         with self._lock:
             self._outcome = None
             last = self._state[0] if self._state is not None else -1
@@ -146,21 +155,28 @@ class PetsNode(Node):
         servo_steps, step = self.settings.servo_steps, 0
         start = np.array(reply.position)
         while True:
-            stamp, q, pose = self._next_state(last, start if step == 0 else None)
+            stamp, q, effort, pose = self._next_state(last, start if step == 0 else None)
             last = stamp
+            if step == 0:
+                self.force_limit.tare(q, effort)
+            stop = self.force_limit.check(q, effort)
             with self._lock:
                 outcome = self._outcome if (self._outcome is not None
                                             and self._outcome.trial_id == episode) else None
             state = self._state_vector(q, pose)
+            if stop and outcome is None:  # the robot stops at once, between plans too
+                self.get_logger().warning(f"episode {episode}: {stop}: episode ends")
+                states.append(state)
+                return np.array(states), np.array(actions).reshape(-1, 3), None, stop
             if step % servo_steps == 0:
                 states.append(state)
                 if outcome is not None or len(actions) == self.settings.steps:
-                    return np.array(states), np.array(actions).reshape(-1, 3), outcome
+                    return np.array(states), np.array(actions).reshape(-1, 3), outcome, ""
                 if not (np.all(np.isfinite(state)) and np.all(np.abs(state[:2]) <= np.array(
                         WORKSPACE[:2]) * MM) and state[2] <= WORKSPACE[2] * MM):
                     self.get_logger().warning(f"episode {episode}: state {state.round(1)} mm "
                                               "outside the workspace or not finite: episode ends")
-                    return np.array(states), np.array(actions).reshape(-1, 3), outcome
+                    return np.array(states), np.array(actions).reshape(-1, 3), outcome, ""
                 velocity = agent.act(state, len(actions))
                 if not np.all(np.isfinite(velocity)):
                     self.get_logger().warning(f"episode {episode}: a non-finite plan "
@@ -185,23 +201,23 @@ class PetsNode(Node):
         success = False
         for episode in range(1, self.settings.random_episodes + self.settings.episodes + 1):
             explore = agent.exploring
-            states, actions, outcome = self._episode(agent, episode)
+            states, actions, outcome, stop = self._episode(agent, episode)
             mse = agent.end_episode(states, actions)
             error = states[-1][:3]
-            success = bool(outcome is not None and outcome.success)
-            self._publish(episode, success, outcome, error)
+            success, failure_mode, _ = episode_verdict(outcome, stop)
+            self._publish(episode, success, failure_mode or "not_inserted", outcome, error)
             self.get_logger().info(
                 f"episode {episode:2d}{' (random)' if explore else '         '}  "
                 f"{'INSERTED' if success else 'not inserted':<13} x-y-z error "
                 f"({', '.join(f'{v:+.1f}' for v in error)}) mm, {len(actions)} plans, "
-                f"model mse {mse:.3f}")
+                f"model mse {mse:.3f}{'  (' + stop + ')' if stop else ''}")
         return success
 
-    def _publish(self, episode: int, success: bool, outcome: Any, error: np.ndarray) -> None:
+    def _publish(self, episode: int, success: bool, failure_mode: str, outcome: Any,
+                 error: np.ndarray) -> None:
         msg = TrialOutcome(trial_id=episode, task="peg_in_hole", robot="ur5", success=success,
                            label_source="auto", reward=math.nan,
-                           failure_mode="" if success else (outcome.failure_mode if outcome
-                                                             else "not_inserted"),
+                           failure_mode="" if success else failure_mode,
                            note="tip x-y-z error (" + ", ".join(f"{v:+.2f}" for v in error)
                                 + ") mm")
         if outcome is not None:
