@@ -23,6 +23,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 import torch
+from threadpoolctl import threadpool_limits
 
 from lff_sim_bridge.grasping import MAX_STEPS, GraspEnv
 from lff_learner.irl.agent import Agent, AgentConfig, ReplayBuffer
@@ -117,8 +118,19 @@ def train(method_name: str, object: str, successes: Sequence[GraspDemo],
         ``curve`` (episode, avd, mse), ``final`` (avd, mse, success, failure_mode, steps),
         ``seconds``, ``walk`` (PolicyWalk proposals, accepted, iterations/s), ``peak_rss_mib``.
     """
-    t0 = time.perf_counter()
     torch.set_num_threads(1)
+    # numpy's BLAS in one thread too: its threads, on a machine whose cores are busy, made a
+    # (256, 16) x (16, 256) product of the potential take 20 ms instead of 60 us
+    with threadpool_limits(1):
+        return _train(method_name, object, successes, failures, evaluation, config, seed,
+                      progress, policy_path)
+
+
+def _train(method_name: str, object: str, successes: Sequence[GraspDemo],
+           failures: Sequence[GraspDemo], evaluation: Sequence[GraspDemo],
+           config: TrainConfig, seed: int, progress: Callable[[int, dict], None] | None,
+           policy_path: str | None) -> dict:
+    t0 = time.perf_counter()
     rng = np.random.default_rng(seed)
     failures = list(failures) if USES_FAILURES.get(method_name, False) else []
     successes = list(successes)
