@@ -63,7 +63,12 @@ class Networks(nn.Module):
 
     def mu(self, z: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
         """Feature expectations (N, reward_dim) from normalised states ``z`` (N, 9)."""
-        return self.critic(torch.cat([self.mapping(self.phi(z)), action], dim=-1))
+        return self.mu_of_features(self.phi(z), action)
+
+    def mu_of_features(self, h: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+        """:meth:`mu` from the states' features ``h = phi(z)`` (N, k) (phi computed once for
+        several heads)."""
+        return self.critic(torch.cat([self.mapping(h), action], dim=-1))
 
     def act(self, z: torch.Tensor) -> torch.Tensor:
         return self.actor(self.phi(z))
@@ -123,8 +128,9 @@ class Agent:
         actor_params = list(self.net.actor.parameters()) + list(self.net.phi.parameters())
         critic_params = list(self.net.critic.parameters()) + list(self.net.mapping.parameters()) \
             + list(self.net.phi.parameters())
-        self.actor_opt = torch.optim.Adam(actor_params, lr=config.actor_lr)
-        self.critic_opt = torch.optim.Adam(critic_params, lr=config.critic_lr)
+        self._actor_params = actor_params
+        self.actor_opt = torch.optim.Adam(actor_params, lr=config.actor_lr, foreach=True)
+        self.critic_opt = torch.optim.Adam(critic_params, lr=config.critic_lr, foreach=True)
         self._mean = torch.as_tensor(state_mean, dtype=torch.float32)
         self._std = torch.as_tensor(np.maximum(state_std, 1e-3), dtype=torch.float32)
 
@@ -156,6 +162,23 @@ class Agent:
         with torch.no_grad():
             return self.net.act(self.normalise(states)).numpy().astype(float)
 
+    def mu_table(self, states: np.ndarray, actions: np.ndarray, alternatives: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """mu(s, a) (N, k), mu(s, pi(s)) (N, k) and mu(s, b) (N, M, k), without gradient, of
+        raw states (N, 9), their actions (N, 4) and M alternative actions each (N, M, 4): the
+        values :meth:`mu` gives, with phi(s) and the mapping computed once per state."""
+        n, m = alternatives.shape[:2]
+        with torch.no_grad():
+            h = self.net.phi(self.normalise(states))
+            mapped = self.net.mapping(h)
+            critic = self.net.critic
+            taken = critic(torch.cat([mapped, torch.as_tensor(actions, dtype=torch.float32)],
+                                     dim=-1))
+            policy = critic(torch.cat([mapped, self.net.actor(h)], dim=-1))
+            other = critic(torch.cat([mapped.repeat_interleave(m, dim=0), torch.as_tensor(
+                alternatives.reshape(n * m, -1), dtype=torch.float32)], dim=-1))
+        return taken.numpy(), policy.numpy(), other.numpy().reshape(n, m, -1)
+
     # -- training ------------------------------------------------------------------------------
 
     def set_clone_data(self, states: np.ndarray, actions: np.ndarray) -> None:
@@ -168,17 +191,23 @@ class Agent:
         an option of ours, off by default)."""
         w = torch.as_tensor(omega, dtype=torch.float32)
         gamma, tau = self.config.gamma, self.config.tau
+        net, target_net = self.net, self.target
+        params, target_params = list(net.parameters()), list(target_net.parameters())
         for _ in range(steps):
             s, a, s2, done = buffer.sample(self.config.batch, self.rng)
             z, z2 = self.normalise(s), self.normalise(s2)
             a_t = torch.as_tensor(a, dtype=torch.float32)
             d = torch.as_tensor(done, dtype=torch.float32)[:, None]
+            h = net.phi(z)
             with torch.no_grad():
-                f = self.features(s)
-                f2 = self.features(s2)
-                nxt = self.target.mu(z2, self.target.act(z2))
+                if self.reward_features is None:  # f(s) = phi(s): the h just computed
+                    f, f2 = h.detach(), net.phi(z2)
+                else:
+                    f, f2 = self.features(s), self.features(s2)
+                h2 = target_net.phi(z2)
+                nxt = target_net.mu_of_features(h2, target_net.actor(h2))
                 target = f + gamma * (d * f2 + (1.0 - d) * nxt)
-            loss = torch.mean((self.net.mu(z, a_t) - target) ** 2)
+            loss = torch.mean((net.mu_of_features(h, a_t) - target) ** 2)
             self.critic_opt.zero_grad()
             loss.backward()
             self.critic_opt.step()
@@ -189,12 +218,14 @@ class Agent:
                 i = torch.as_tensor(self.rng.integers(0, len(zd), self.config.batch))
                 actor_loss = actor_loss / (q.abs().mean().detach() + 1e-6) + \
                     self.config.bc_weight * torch.mean((self.net.act(zd[i]) - ad[i]) ** 2)
-            self.actor_opt.zero_grad()
-            actor_loss.backward()
+            # only the actor's and phi's gradients (the critic's would be discarded)
+            for p, g in zip(self._actor_params, torch.autograd.grad(actor_loss,
+                                                                     self._actor_params)):
+                p.grad = g
             self.actor_opt.step()
-            with torch.no_grad():
-                for p, q in zip(self.net.parameters(), self.target.parameters()):
-                    q.mul_(1.0 - tau).add_(tau * p)
+            with torch.no_grad():  # q <- (1 - tau) q + tau p, one fused call per operation
+                torch._foreach_mul_(target_params, 1.0 - tau)
+                torch._foreach_add_(target_params, torch._foreach_mul(params, tau))
 
     def clone(self, states: np.ndarray, actions: np.ndarray, steps: int) -> None:
         """Behaviour cloning: ``steps`` Adam steps regressing A(phi(s)) onto the demonstrated

@@ -82,7 +82,7 @@ class PolicyWalk:
         demos = ctx.successes + (ctx.failures if self.uses_failures else [])
         self._s, self._a = _pairs(demos)
         self._b = rng.uniform(-1.0, 1.0, (len(self._s), self.n_alt, 4))
-        self._sd, self._ad = _pairs(ctx.successes)
+        self._n_success = len(_pairs(ctx.successes)[0])  # D's pairs come first in _s
         if self.uses_failures:
             def pick(demos):
                 s, a = _pairs(demos)
@@ -101,22 +101,12 @@ class PolicyWalk:
     # -- the posterior -------------------------------------------------------------------------
 
     def _mu(self, agent) -> dict:
-        n, m = len(self._s), self.n_alt
-        mu_a = agent.mu(self._s, self._a).numpy()
-        mu_b = agent.mu(np.repeat(self._s, m, axis=0), self._b.reshape(-1, 4)).numpy()
-        out = {"a": mu_a, "b": mu_b.reshape(n, m, -1)}
+        """mu(s, a), mu(s, b) and mu(s, pi(s)) of Psi's pairs (D's first), and dU."""
+        mu_a, mu_pi, mu_b = agent.mu_table(self._s, self._a, self._b)
+        out = {"a": mu_a, "b": mu_b, "pi": mu_pi}
         if self.uses_failures:
-            out["dU"] = self._potential(agent)
+            out["dU"] = potential(agent.mu_table(*self._pot_d), agent.mu_table(*self._pot_f))
         return out
-
-    def _potential(self, agent) -> float:
-        sets = []
-        for s, a, b in (self._pot_d, self._pot_f):
-            m = b.shape[1]
-            sets.append((agent.mu(s, a).numpy(), agent.mu(s, agent.policy_actions(s)).numpy(),
-                         agent.mu(np.repeat(s, m, axis=0), b.reshape(-1, 4)).numpy()
-                         .reshape(len(s), m, -1)))
-        return potential(sets[0], sets[1])
 
     def log_posterior(self, omega: np.ndarray, mu: dict, episode: int, episodes: int) -> float:
         """The log posterior of the module docstring (up to a constant)."""
@@ -141,8 +131,8 @@ class PolicyWalk:
         current = self.log_posterior(self.omega, mu, episode, ctx.episodes)
         proposal = self.omega + self.step_size * rng.normal(size=self.omega.shape)
         proposal /= np.linalg.norm(proposal)
-        q_pi = agent.mu(self._sd, agent.policy_actions(self._sd)).numpy() @ proposal
-        q_demo = agent.mu(self._sd, self._ad).numpy() @ proposal
+        q_pi = mu["pi"][:self._n_success] @ proposal
+        q_demo = mu["a"][:self._n_success] @ proposal
         self.proposals += 1
         if np.any(q_pi < q_demo):
             snapshot = agent.snapshot()
