@@ -19,17 +19,39 @@ Reward = Callable[[np.ndarray], np.ndarray]
 def average_value_difference(reward: Reward, demonstrations: Sequence[np.ndarray],
                              trajectory: np.ndarray) -> float:
     """AVD of one policy trajectory (T + 1, 9) against the successful ``demonstrations``."""
-    demo_returns = [float(np.sum(reward(s))) for s in demonstrations]
-    return float(np.mean(demo_returns) - np.sum(reward(trajectory)))
+    return _avd([reward(s) for s in demonstrations], reward(trajectory))
 
 
 def relative_reward_mse(reward: Reward, demonstrations: Sequence[np.ndarray],
                         trajectory: np.ndarray, span: float) -> float:
     """The MSE of the module docstring [%]."""
-    agent = reward(trajectory)
+    return _mse([reward(s) for s in demonstrations], reward(trajectory), span)
+
+
+class Scorer:
+    """Both metrics of policy trajectories against fixed ``demonstrations`` (each (T + 1, 9)),
+    whose rewards are computed once: ``scorer(trajectory) -> {"avd": ..., "mse": ...}``, the
+    values of :func:`average_value_difference` and :func:`relative_reward_mse`."""
+
+    def __init__(self, reward: Reward, demonstrations: Sequence[np.ndarray], span: float) -> None:
+        self._reward, self._span = reward, span
+        self._demos = [reward(s) for s in demonstrations]
+
+    def __call__(self, trajectory: np.ndarray) -> dict:
+        agent = self._reward(trajectory)
+        return {"avd": _avd(self._demos, agent), "mse": _mse(self._demos, agent, self._span)}
+
+
+def _avd(demos: Sequence[np.ndarray], agent: np.ndarray) -> float:
+    """AVD from the demonstrations' and the trajectory's per-frame rewards."""
+    demo_returns = [float(np.sum(r)) for r in demos]
+    return float(np.mean(demo_returns) - np.sum(agent))
+
+
+def _mse(demos: Sequence[np.ndarray], agent: np.ndarray, span: float) -> float:
+    """The MSE [%] from the demonstrations' and the trajectory's per-frame rewards."""
     errors = []
-    for states in demonstrations:
-        demo = reward(states)
+    for demo in demos:
         n = max(len(demo), len(agent))
         d = np.concatenate([demo, np.full(n - len(demo), demo[-1])])
         a = np.concatenate([agent, np.full(n - len(agent), agent[-1])])

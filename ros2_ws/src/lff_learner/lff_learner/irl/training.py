@@ -34,7 +34,7 @@ from lff_learner.irl.features import RbfFeatures
 from lff_learner.irl.gpirl import GpIrl
 from lff_learner.irl.ground_truth import HullReward
 from lff_learner.irl.maxent import MaxEntIrl
-from lff_learner.irl.metrics import average_value_difference, relative_reward_mse
+from lff_learner.irl.metrics import Scorer
 from lff_learner.irl.ssirl import SsIrl
 
 METHODS = ("birlf_a", "birlf", "birl", "ssirl", "maxent", "gpirl")
@@ -144,6 +144,7 @@ def _train(method_name: str, object: str, successes: Sequence[GraspDemo],
         buffer.add_trajectory(demo.states, demo.actions, terminal=True)
     ctx = TrainingContext(agent, buffer, successes, failures, rng, config.episodes)
     reward = HullReward([d.states for d in evaluation])
+    score = Scorer(reward, [d.states for d in evaluation], reward.span)
     env = GraspEnv(object)
     demo_states = np.concatenate([d.states[:-1] for d in successes])
     demo_actions = np.concatenate([d.actions for d in successes])
@@ -158,11 +159,6 @@ def _train(method_name: str, object: str, successes: Sequence[GraspDemo],
 
     def greedy(state: np.ndarray, _k: int) -> np.ndarray:
         return np.clip(agent.act(state), -1.0, 1.0)
-
-    def score(states: np.ndarray) -> dict:
-        demos = [d.states for d in evaluation]
-        return {"avd": average_value_difference(reward, demos, states),
-                "mse": relative_reward_mse(reward, demos, states, reward.span)}
 
     curve = []
     for episode in range(config.episodes):
