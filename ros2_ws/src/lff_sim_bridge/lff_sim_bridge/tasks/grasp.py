@@ -110,11 +110,16 @@ class GraspTask(Task):
                 if model.body(root).name == "base":
                     robot_bodies.add(b)
             body = {o: model.body(o).id for o in OBJECTS}
+            table = model.geom("table").id
+            target_geoms = model.geom_bodyid == body[self.object]
+            on_table = np.zeros((model.ngeom, model.ngeom), bool)  # [g1, g2]: target-table
+            on_table[target_geoms, table] = on_table[table, target_geoms] = True
             self._ids = dict(
                 robot_geoms=np.array([model.geom_bodyid[g] in robot_bodies
                                       for g in range(model.ngeom)]),
+                target_geoms=target_geoms, target_on_table=on_table,
                 target=body[self.object], other=body[self.other],
-                table=model.geom("table").id, floor=model.geom("floor").id,
+                table=table, floor=model.geom("floor").id,
                 pads=tuple(model.geom(p).id for p in PADS),
                 wrist=model.site(WRIST_SITE).id,
                 table_top=box_top(model, "table"),
@@ -150,19 +155,19 @@ class GraspTask(Task):
             c = both[0]
             return self._verdict(t, "collision", f"the robot touched itself "
                                  f"({model.geom(g1[c]).name}, {model.geom(g2[c]).name})")
-        own = np.where(robot1, g1, g2)
-        other = np.where(robot1, g2, g1)
         mine = robot1 | robot2
-        on_target = model.geom_bodyid[other] == ids["target"]
-        bad = np.flatnonzero(mine & ~on_target)
-        if bad.size:
-            c = bad[0]
-            return self._verdict(t, "collision", f"{model.geom(own[c]).name} touched "
-                                 f"{model.geom(other[c]).name}")
-        touching_pads = set(own[mine & on_target].tolist()) & set(ids["pads"])
-        b1, b2 = model.geom_bodyid[g1], model.geom_bodyid[g2]
-        target_on_table = bool(np.any(((b1 == ids["target"]) & (g2 == ids["table"]))
-                                      | ((b2 == ids["target"]) & (g1 == ids["table"]))))
+        touching_pads = set()
+        if mine.any():
+            own = np.where(robot1, g1, g2)
+            other = np.where(robot1, g2, g1)
+            on_target = ids["target_geoms"][other]
+            bad = np.flatnonzero(mine & ~on_target)
+            if bad.size:
+                c = bad[0]
+                return self._verdict(t, "collision", f"{model.geom(own[c]).name} touched "
+                                     f"{model.geom(other[c]).name}")
+            touching_pads = set(own[mine & on_target].tolist()) & set(ids["pads"])
+        target_on_table = bool(ids["target_on_table"][g1, g2].any())
         held = len(touching_pads) == 2
         self._ever_held |= held
         tilt = _tilt(data.xquat[ids["target"]])
