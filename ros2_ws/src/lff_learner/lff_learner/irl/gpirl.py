@@ -42,36 +42,52 @@ class GpIrl:
         self.opt = torch.optim.Adam([self.u, self.log_l, self.log_beta], lr=rate)
         self.gamma, self.iterations, self.recent = gamma, iterations, recent
         self.omega = np.ones(1)
+        self._alpha: torch.Tensor | None = None
+        self._demos: tuple[torch.Tensor, torch.Tensor] | None = None
 
     def _kernel(self, a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
         l = torch.exp(self.log_l)
         d2 = torch.cdist(a / l, b / l) ** 2
         return torch.exp(self.log_beta) * torch.exp(-0.5 * d2)
 
-    def _reward(self, raw: torch.Tensor) -> torch.Tensor:
-        z = (raw - self._m) / self._s
+    def _inducing(self) -> tuple[torch.Tensor, torch.Tensor]:
+        """K_ZZ (with its jitter) and K_ZZ^-1 u."""
         kzz = self._kernel(self.z, self.z) + 1e-4 * torch.eye(len(self.z))
-        alpha = torch.linalg.solve(kzz, self.u)
+        return kzz, torch.linalg.solve(kzz, self.u)
+
+    def _reward(self, raw: torch.Tensor, alpha: torch.Tensor) -> torch.Tensor:
+        z = (raw - self._m) / self._s
         return self._kernel(z, self.z) @ alpha
 
     def reward_features(self, states: torch.Tensor) -> torch.Tensor:
         with torch.no_grad():
-            return self._reward(torch.as_tensor(states, dtype=torch.float32))[:, None]
+            if self._alpha is None:  # the reward's parameters change only in step()
+                self._alpha = self._inducing()[1]
+            return self._reward(torch.as_tensor(states, dtype=torch.float32),
+                                self._alpha)[:, None]
 
-    def _returns(self, trajectories) -> torch.Tensor:
-        total = 0.0
-        for s in trajectories:
-            w = torch.as_tensor(self.gamma ** np.arange(len(s)), dtype=torch.float32)
-            total = total + w @ self._reward(torch.as_tensor(s, dtype=torch.float32))
-        return total / len(trajectories)
+    def _stack(self, trajectories) -> tuple[torch.Tensor, torch.Tensor]:
+        """The trajectories' states stacked (N, 9) and each state's weight gamma^t / n (N,)."""
+        states = torch.as_tensor(np.concatenate(trajectories), dtype=torch.float32)
+        weights = np.concatenate([self.gamma ** np.arange(len(s)) for s in trajectories])
+        return states, torch.as_tensor(weights / len(trajectories), dtype=torch.float32)
+
+    def _returns(self, stacked: tuple[torch.Tensor, torch.Tensor],
+                 alpha: torch.Tensor) -> torch.Tensor:
+        """The mean discounted return of trajectories :meth:`_stack` ed."""
+        states, weights = stacked
+        return weights @ self._reward(states, alpha)
 
     def step(self, episode: int, ctx: TrainingContext) -> None:
-        demos = [d.states for d in ctx.successes]
-        policy = ctx.recent[-self.recent:]
+        if self._demos is None:
+            self._demos = self._stack([d.states for d in ctx.successes])
+        policy = self._stack(ctx.recent[-self.recent:])
         for _ in range(self.iterations):
-            kzz = self._kernel(self.z, self.z) + 1e-4 * torch.eye(len(self.z))
-            prior = -0.5 * self.u @ torch.linalg.solve(kzz, self.u) - 0.5 * torch.logdet(kzz)
-            objective = self._returns(demos) - self._returns(policy) + prior / len(demos)
+            kzz, alpha = self._inducing()
+            prior = -0.5 * self.u @ alpha - 0.5 * torch.logdet(kzz)
+            objective = self._returns(self._demos, alpha) - self._returns(policy, alpha) \
+                + prior / len(ctx.successes)
             self.opt.zero_grad()
             (-objective).backward()
             self.opt.step()
+        self._alpha = None
