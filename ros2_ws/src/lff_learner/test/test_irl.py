@@ -7,13 +7,17 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import torch
 
 from lff_common.bags import JointStates, read_bag, rewrite_demo_info, write_demo_bag
+from lff_learner.irl.agent import Agent
 from lff_learner.irl.birlf import PolicyWalk
+from lff_learner.irl.context import TrainingContext
 from lff_learner.irl.demos import GraspBagError, GraspDemo, load_grasp_demos, read_grasp_bag
+from lff_learner.irl.gpirl import GpIrl
 from lff_learner.irl.ground_truth import DEMO_REWARD, OTHER_REWARD, SUCCESS_REWARD, HullReward
 from lff_learner.irl.halfspace import normals, potential, set_similarity
-from lff_learner.irl.metrics import average_value_difference, relative_reward_mse
+from lff_learner.irl.metrics import Scorer, average_value_difference, relative_reward_mse
 from lff_learner.irl.training import TrainConfig, train
 
 SHIPPED = Path(__file__).resolve().parents[4] / "bags" / "grasp" / "cuboid"
@@ -84,6 +88,55 @@ def test_eq15_hulls_and_the_metrics():
     assert relative_reward_mse(reward, [own], far, reward.span) > 0.0
     assert average_value_difference(reward, [own], own) == 0.0
     assert average_value_difference(reward, [own], far) > 0.0
+
+
+def test_the_scorer_gives_both_metrics_with_the_demonstrations_rewards_computed_once():
+    rng = np.random.default_rng(2)
+    demos = [np.cumsum(rng.normal(0, 0.1, (n, 9)), axis=0) for n in (12, 9, 15)]
+    reward = HullReward(demos)
+    calls = []
+    scorer = Scorer(lambda s: calls.append(len(s)) or reward(s), demos, reward.span)
+    for trajectory in (demos[0], demos[1][:5], demos[2] + 0.5):
+        assert scorer(trajectory) == {
+            "avd": average_value_difference(reward, demos, trajectory),
+            "mse": relative_reward_mse(reward, demos, trajectory, reward.span)}
+    assert len(calls) == len(demos) + 3  # each demonstration once, then one per trajectory
+
+
+def test_the_mu_table_is_mu_of_the_pairs_the_policy_and_the_alternatives():
+    rng = np.random.default_rng(3)
+    states = rng.normal(size=(40, 9))
+    agent = Agent(states.mean(axis=0), states.std(axis=0), seed=1)
+    actions = rng.uniform(-1.0, 1.0, (40, 4))
+    alternatives = rng.uniform(-1.0, 1.0, (40, 3, 4))
+    taken, policy, other = agent.mu_table(states, actions, alternatives)
+    np.testing.assert_allclose(taken, agent.mu(states, actions).numpy(), atol=1e-6)
+    np.testing.assert_allclose(policy, agent.mu(states, agent.policy_actions(states)).numpy(),
+                               atol=1e-6)
+    np.testing.assert_allclose(other, agent.mu(np.repeat(states, 3, axis=0),
+                                               alternatives.reshape(-1, 4)).numpy()
+                               .reshape(40, 3, -1), atol=1e-6)
+
+
+def test_the_gp_reward_follows_its_parameters_after_each_step():
+    rng = np.random.default_rng(4)
+    demos = [GraspDemo(np.cumsum(rng.normal(0, 0.01, (11, 9)), axis=0),
+                       rng.uniform(-1, 1, (10, 4)), True) for _ in range(4)]
+    states = np.concatenate([d.states for d in demos])
+    gp = GpIrl(states, states.mean(axis=0), states.std(axis=0), 0.95, rng, inducing=6,
+               iterations=3)
+    before = gp.reward_features(states)
+    ctx = TrainingContext(None, None, demos, [], rng, 2, recent=[states[:7] + 0.02])
+    gp.step(0, ctx)
+    after = gp.reward_features(states)
+    assert not torch.equal(before, after)
+    with torch.no_grad():  # what the updated parameters give, computed afresh
+        l, beta = torch.exp(gp.log_l), torch.exp(gp.log_beta)
+        z = (torch.as_tensor(states, dtype=torch.float32) - gp._m) / gp._s
+        k = lambda a, b: beta * torch.exp(-0.5 * torch.cdist(a / l, b / l) ** 2)
+        kzz = k(gp.z, gp.z) + 1e-4 * torch.eye(len(gp.z))
+        expected = k(z, gp.z) @ torch.linalg.solve(kzz, gp.u)
+    torch.testing.assert_close(after[:, 0], expected, rtol=1e-4, atol=1e-5)
 
 
 @pytest.fixture(scope="module")
