@@ -82,7 +82,7 @@ class PolicyWalk:
         demos = ctx.successes + (ctx.failures if self.uses_failures else [])
         self._s, self._a = _pairs(demos)
         self._b = rng.uniform(-1.0, 1.0, (len(self._s), self.n_alt, 4))
-        self._n_success = len(_pairs(ctx.successes)[0])  # D's pairs come first in _s
+        self._n_success = sum(len(d) for d in ctx.successes)  # D's pairs come first
         if self.uses_failures:
             def pick(demos):
                 s, a = _pairs(demos)
