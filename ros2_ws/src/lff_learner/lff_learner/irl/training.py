@@ -23,6 +23,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 import torch
+from threadpoolctl import threadpool_limits
 
 from lff_sim_bridge.grasping import MAX_STEPS, GraspEnv
 from lff_learner.irl.agent import Agent, AgentConfig, ReplayBuffer
@@ -33,7 +34,7 @@ from lff_learner.irl.features import RbfFeatures
 from lff_learner.irl.gpirl import GpIrl
 from lff_learner.irl.ground_truth import HullReward
 from lff_learner.irl.maxent import MaxEntIrl
-from lff_learner.irl.metrics import average_value_difference, relative_reward_mse
+from lff_learner.irl.metrics import Scorer
 from lff_learner.irl.ssirl import SsIrl
 
 METHODS = ("birlf_a", "birlf", "birl", "ssirl", "maxent", "gpirl")
@@ -117,8 +118,19 @@ def train(method_name: str, object: str, successes: Sequence[GraspDemo],
         ``curve`` (episode, avd, mse), ``final`` (avd, mse, success, failure_mode, steps),
         ``seconds``, ``walk`` (PolicyWalk proposals, accepted, iterations/s), ``peak_rss_mib``.
     """
-    t0 = time.perf_counter()
     torch.set_num_threads(1)
+    # numpy's BLAS in one thread too: its threads, on a machine whose cores are busy, made a
+    # (256, 16) x (16, 256) product of the potential take 20 ms instead of 60 us
+    with threadpool_limits(1):
+        return _train(method_name, object, successes, failures, evaluation, config, seed,
+                      progress, policy_path)
+
+
+def _train(method_name: str, object: str, successes: Sequence[GraspDemo],
+           failures: Sequence[GraspDemo], evaluation: Sequence[GraspDemo],
+           config: TrainConfig, seed: int, progress: Callable[[int, dict], None] | None,
+           policy_path: str | None) -> dict:
+    t0 = time.perf_counter()
     rng = np.random.default_rng(seed)
     failures = list(failures) if USES_FAILURES.get(method_name, False) else []
     successes = list(successes)
@@ -132,6 +144,7 @@ def train(method_name: str, object: str, successes: Sequence[GraspDemo],
         buffer.add_trajectory(demo.states, demo.actions, terminal=True)
     ctx = TrainingContext(agent, buffer, successes, failures, rng, config.episodes)
     reward = HullReward([d.states for d in evaluation])
+    score = Scorer(reward, [d.states for d in evaluation], reward.span)
     env = GraspEnv(object)
     demo_states = np.concatenate([d.states[:-1] for d in successes])
     demo_actions = np.concatenate([d.actions for d in successes])
@@ -146,11 +159,6 @@ def train(method_name: str, object: str, successes: Sequence[GraspDemo],
 
     def greedy(state: np.ndarray, _k: int) -> np.ndarray:
         return np.clip(agent.act(state), -1.0, 1.0)
-
-    def score(states: np.ndarray) -> dict:
-        demos = [d.states for d in evaluation]
-        return {"avd": average_value_difference(reward, demos, states),
-                "mse": relative_reward_mse(reward, demos, states, reward.span)}
 
     curve = []
     for episode in range(config.episodes):
