@@ -127,6 +127,13 @@ def run_experiment(experiment: Experiment, executor: Executor, out: Path, *,
     except KeyboardInterrupt:
         executor.stop()
         report.interrupted = True
+        # Ctrl-C can land between a result's rename into place and its count: count from disk.
+        for job in todo:
+            if job.key not in results:
+                stored = store.load(job, seeds_of[job.key])
+                if stored is not None:
+                    results[job.key] = stored
+        report.ran = len(results) - report.skipped
     finally:
         bar.close()
     report.failures = list(store.failures)

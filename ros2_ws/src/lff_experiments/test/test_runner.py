@@ -124,3 +124,17 @@ def test_a_reader_never_sees_a_partial_result_file(tmp_path):
         done.set()
         reader.join()
     assert seen and seen == sorted(seen)  # every read parsed: whole files only, in order
+
+
+def test_ctrl_c_right_after_a_result_is_stored_counts_that_result(tmp_path, monkeypatch):
+    # The race of a real Ctrl-C: the result file is in place, the count not yet updated.
+    save = ResultStore.save
+
+    def save_then_ctrl_c(self, *args, **kwargs):
+        save(self, *args, **kwargs)
+        raise KeyboardInterrupt
+    monkeypatch.setattr(ResultStore, "save", save_then_ctrl_c)
+    report = run(tmp_path, workers=1)
+    stored = len(list((tmp_path / "jobs").glob("*.json")))
+    assert report.interrupted and stored >= 1
+    assert report.finished == stored
