@@ -10,7 +10,10 @@ demonstrations at that ratio drawn from the object's shipped bags (``bags/grasp/
 is scored against all of the object's successful demonstrations). The table gives, per method
 (Table I's rows) and ratio x object, the final MSE of the relative reward difference [%]
 (mean over seeds), then the final AVD and how many final policies' grasps succeeded; the
-figure gives AVD against training episodes at 2:1 (Fig. 5), one panel per object.
+figure gives AVD against training episodes at 2:1 (Fig. 5), one panel per object. Two rows
+of ours come last (methods ``bc`` and ``oracle``, :mod:`lff_learner.irl.yardsticks`): the
+policy learner's clone of D alone, and its DDPG on the evaluation reward itself; what the IRL
+rows can be measured against.
 
 Options: ``methods``, ``objects``, ``ratios`` (e.g. ``1:1,2:1,4:1``), ``total`` (60: the
 largest |Psi| whose 1:1 split the cuboid's 33 failures allow), ``episodes``, ``eval_every``,
@@ -29,7 +32,9 @@ from .table import Table
 
 RATIOS = {"1:1": (1, 1), "2:1": (2, 1), "4:1": (4, 1)}
 LABELS = {"birlf_a": "BIRLF-A", "birlf": "BIRLF", "birl": "BIRL", "ssirl": "SSIRL",
-          "maxent": "MaxEntIRL", "gpirl": "GPIRL"}
+          "maxent": "MaxEntIRL", "gpirl": "GPIRL",
+          # reference rows of ours (lff_learner.irl.yardsticks), last: the paper has none
+          "bc": "BC alone (ours)", "oracle": "DDPG on Eq. 15 (ours)"}
 PAPER_MSE = {  # [XLZ19] Table I, % (cuboid, mug) at 1:1, 2:1, 4:1
     "birlf_a": ((0.90, 3.95), (0.72, 2.44), (0.84, 2.53)),
     "birlf": ((1.30, 5.88), (0.78, 3.12), (0.82, 3.93)),
@@ -113,7 +118,8 @@ def reduce(results: list[JobResult], options: dict[str, Any]) -> Reduction:
             for obj in objects:
                 items = cells.get((method, ratio, obj), [])
                 finals = [i["final"] for i in items]
-                paper = PAPER_MSE[method][list(RATIOS).index(ratio)][("cuboid", "mug").index(obj)]
+                paper = PAPER_MSE[method][list(RATIOS).index(ratio)][
+                    ("cuboid", "mug").index(obj)] if method in PAPER_MSE else None
                 row += [float(np.mean([f["mse"] for f in finals])), paper,
                         float(np.mean([f["avd"] for f in finals])),
                         f"{sum(f['success'] for f in finals)}/{len(finals)}"]

@@ -10,7 +10,7 @@ import pytest
 import torch
 
 from lff_common.bags import JointStates, read_bag, rewrite_demo_info, write_demo_bag
-from lff_learner.irl.agent import Agent
+from lff_learner.irl.agent import Agent, SavedPolicy
 from lff_learner.irl.birlf import PolicyWalk
 from lff_learner.irl.context import TrainingContext
 from lff_learner.irl.demos import GraspBagError, GraspDemo, load_grasp_demos, read_grasp_bag
@@ -19,6 +19,7 @@ from lff_learner.irl.ground_truth import DEMO_REWARD, OTHER_REWARD, SUCCESS_REWA
 from lff_learner.irl.halfspace import normals, potential, set_similarity
 from lff_learner.irl.metrics import Scorer, average_value_difference, relative_reward_mse
 from lff_learner.irl.training import TrainConfig, train
+from lff_learner.irl.yardsticks import GroundTruthReward
 
 SHIPPED = Path(__file__).resolve().parents[4] / "bags" / "grasp" / "cuboid"
 
@@ -238,3 +239,33 @@ def test_grasp_demo_refuses_nan_and_out_of_range_actions():
         GraspDemo(states, np.array([[0, 0, 0, 0.0], [0, 0, 0, np.nan]]), True, name="x")
     with pytest.raises(ValueError, match=r"a_x = 1.5 is outside \[-1, 1\]"):
         GraspDemo(states, np.array([[1.5, 0, 0, 0.0], [0, 0, 0, 0]]), True, name="x")
+
+
+def test_the_bc_row_is_the_clone_untouched_by_training(grasp_bags, tmp_path):
+    demos = load_grasp_demos(grasp_bags, "cuboid")
+    successes = [d for d in demos if d.success]
+    config = TrainConfig(episodes=4, eval_every=1, warmup=20, clone_steps=200, updates=5)
+    result = train("bc", "cuboid", successes[:3], [], successes, config, seed=0,
+                   policy_path=str(tmp_path / "bc.pt"))
+    assert len({(c["mse"], c["avd"]) for c in result["curve"]}) == 1  # no episode changed it
+    policy = SavedPolicy(str(tmp_path / "bc.pt"))
+    states = np.concatenate([d.states[:-1] for d in successes[:3]])
+    actions = np.concatenate([d.actions for d in successes[:3]])
+    untrained = Agent(states.mean(axis=0), states.std(axis=0), seed=0)
+    cloned_error = np.mean([(policy(s) - a) ** 2 for s, a in zip(states, actions)])
+    untrained_error = np.mean((untrained.policy_actions(states) - actions) ** 2)
+    assert cloned_error < 0.5 * untrained_error
+
+
+def test_the_oracle_row_trains_on_eq15_itself(grasp_bags):
+    demos = load_grasp_demos(grasp_bags, "cuboid")
+    successes = [d for d in demos if d.success]
+    reward = HullReward([d.states for d in successes])
+    states = np.concatenate([d.states for d in demos])
+    features = GroundTruthReward(reward).reward_features(torch.as_tensor(states))
+    assert features.shape == (len(states), 1)
+    np.testing.assert_allclose(features[:, 0].numpy(), reward(states))
+    result = train("oracle", "cuboid", successes[:3], [], successes,
+                   TrainConfig(episodes=2, eval_every=1, warmup=20, clone_steps=50, updates=5),
+                   seed=0)
+    assert np.isfinite(result["final"]["mse"]) and result["walk"] == {}

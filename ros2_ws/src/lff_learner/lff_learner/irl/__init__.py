@@ -8,6 +8,7 @@
 - :mod:`.birlf` -- PolicyWalk over the reward weights: BIRLF (Eq. 6), BIRLF-A (Eq. 14), BIRL;
 - :mod:`.maxent`, :mod:`.ssirl`, :mod:`.gpirl` -- the baselines on fixed features
   (:mod:`.features`);
+- :mod:`.yardsticks` -- two reference rows: behaviour cloning alone, DDPG on Eq. 15 itself;
 - :mod:`.training` -- the loop every method shares: rollouts in the sim, DDPG under the
   method's reward, the method's reward step, the metrics along the way.
 

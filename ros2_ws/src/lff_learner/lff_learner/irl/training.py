@@ -10,7 +10,9 @@ use failures), ``updates`` DDPG updates under the method's current reward, then 
 reward step (a PolicyWalk move, a MaxEnt or GPIRL gradient step, an SSIRL margin). Every
 ``eval_every`` episodes the deterministic policy is rolled out and scored with AVD and the
 relative-reward MSE against the object's successful demonstrations under Eq. 15
-(:mod:`.ground_truth`); the final policy is rolled out once more with the grasp check.
+(:mod:`.ground_truth`); the final policy is rolled out once more with the grasp check. The
+``bc`` row of :mod:`.yardsticks` skips every DDPG update and training rollout: its policy is
+the clone.
 
 :func:`train` returns plain data (the curve, the final scores, timings, peak memory).
 """
@@ -36,11 +38,14 @@ from lff_learner.irl.ground_truth import HullReward
 from lff_learner.irl.maxent import MaxEntIrl
 from lff_learner.irl.metrics import Scorer
 from lff_learner.irl.ssirl import SsIrl
+from lff_learner.irl.yardsticks import BehaviourCloning, GroundTruthReward
 
 METHODS = ("birlf_a", "birlf", "birl", "ssirl", "maxent", "gpirl")
 """Table I's rows, in its order."""
+YARDSTICKS = ("bc", "oracle")
+"""The reference rows of :mod:`.yardsticks` (ours): behaviour cloning alone, DDPG on Eq. 15."""
 USES_FAILURES = {"birlf_a": True, "birlf": True, "birl": False, "ssirl": True,
-                 "maxent": False, "gpirl": False}
+                 "maxent": False, "gpirl": False, "bc": False, "oracle": False}
 
 
 @dataclass(frozen=True)
@@ -74,9 +79,14 @@ class TrainConfig:
 
 def make_method(name: str, successes: Sequence[GraspDemo], failures: Sequence[GraspDemo],
                 mean: np.ndarray, std: np.ndarray, config: TrainConfig,
-                rng: np.random.Generator):
-    """The reward method ``name`` (one of :data:`METHODS`)."""
+                rng: np.random.Generator, ground_truth: HullReward):
+    """The reward method ``name`` (one of :data:`METHODS` or :data:`YARDSTICKS`);
+    ``ground_truth`` is Eq. 15, which only the ``oracle`` row sees."""
     c = config
+    if name == "bc":
+        return BehaviourCloning()
+    if name == "oracle":
+        return GroundTruthReward(ground_truth)
     if name in ("birlf", "birlf_a", "birl"):
         return PolicyWalk(name, c.agent.features, rng, alpha=c.alpha, beta=c.beta,
                           beta1=c.beta1, beta2=c.beta2, anneal_every=c.anneal_every,
@@ -90,7 +100,7 @@ def make_method(name: str, successes: Sequence[GraspDemo], failures: Sequence[Gr
         return SsIrl(RbfFeatures(states, c.rbf_features, seed, mean, std), c.agent.gamma)
     if name == "gpirl":
         return GpIrl(states, mean, std, c.agent.gamma, rng)
-    raise ValueError(f"method must be one of {', '.join(METHODS)}; got {name!r}")
+    raise ValueError(f"method must be one of {', '.join(METHODS + YARDSTICKS)}; got {name!r}")
 
 
 def train(method_name: str, object: str, successes: Sequence[GraspDemo],
@@ -102,7 +112,7 @@ def train(method_name: str, object: str, successes: Sequence[GraspDemo],
 
     Parameters
     ----------
-    method_name : one of :data:`METHODS`
+    method_name : one of :data:`METHODS` or :data:`YARDSTICKS`
     object : the grasp task's object
     successes, failures : the training demonstrations (failures ignored by the methods that
         only take D)
@@ -136,14 +146,15 @@ def _train(method_name: str, object: str, successes: Sequence[GraspDemo],
     successes = list(successes)
     states = np.concatenate([d.states for d in successes + failures])
     mean, std = states.mean(axis=0), states.std(axis=0)
-    method = make_method(method_name, successes, failures, mean, std, config, rng)
+    reward = HullReward([d.states for d in evaluation])
+    method = make_method(method_name, successes, failures, mean, std, config, rng, reward)
+    trains = not isinstance(method, BehaviourCloning)
     agent = Agent(mean, std, method.reward_features, method.reward_dim, config.agent,
                   seed=int(rng.integers(2 ** 31)))
     buffer = ReplayBuffer()
     for demo in successes + failures:
         buffer.add_trajectory(demo.states, demo.actions, terminal=True)
     ctx = TrainingContext(agent, buffer, successes, failures, rng, config.episodes)
-    reward = HullReward([d.states for d in evaluation])
     score = Scorer(reward, [d.states for d in evaluation], reward.span)
     env = GraspEnv(object)
     demo_states = np.concatenate([d.states[:-1] for d in successes])
@@ -151,7 +162,8 @@ def _train(method_name: str, object: str, successes: Sequence[GraspDemo],
     agent.set_clone_data(demo_states, demo_actions)
     if config.clone_steps:
         agent.clone(demo_states, demo_actions, config.clone_steps)
-    agent.update(method.omega, buffer, config.warmup)
+    if trains:
+        agent.update(method.omega, buffer, config.warmup)
     noise = config.exploration
 
     def explore(state: np.ndarray, _k: int) -> np.ndarray:
@@ -162,13 +174,14 @@ def _train(method_name: str, object: str, successes: Sequence[GraspDemo],
 
     curve = []
     for episode in range(config.episodes):
-        record = env.rollout(explore, validate=False)
-        states_e = np.array(record.states)
-        buffer.add_trajectory(states_e, np.array(record.actions),
-                              terminal=record.end in ("closed", "judged"))
-        ctx.recent.append(states_e)
-        agent.update(method.omega, buffer, config.updates)
-        method.step(episode, ctx)
+        if trains:
+            record = env.rollout(explore, validate=False)
+            states_e = np.array(record.states)
+            buffer.add_trajectory(states_e, np.array(record.actions),
+                                  terminal=record.end in ("closed", "judged"))
+            ctx.recent.append(states_e)
+            agent.update(method.omega, buffer, config.updates)
+            method.step(episode, ctx)
         if (episode + 1) % config.eval_every == 0 or episode == 0:
             scores = score(np.array(env.rollout(greedy, validate=False).states))
             curve.append({"episode": episode + 1, **scores})
