@@ -10,9 +10,9 @@ import pytest
 import torch
 
 from lff_common.bags import JointStates, read_bag, rewrite_demo_info, write_demo_bag
-from lff_learner.irl.agent import Agent, SavedPolicy
+from lff_learner.irl.agent import Agent, AgentConfig, ReplayBuffer, SavedPolicy
 from lff_learner.irl.birlf import PolicyWalk
-from lff_learner.irl.context import TrainingContext
+from lff_learner.irl.context import Rollout, TrainingContext, discount_weights, discounted_counts
 from lff_learner.irl.demos import GraspBagError, GraspDemo, load_grasp_demos, read_grasp_bag
 from lff_learner.irl.gpirl import GpIrl
 from lff_learner.irl.ground_truth import DEMO_REWARD, OTHER_REWARD, SUCCESS_REWARD, HullReward
@@ -127,7 +127,7 @@ def test_the_gp_reward_follows_its_parameters_after_each_step():
     gp = GpIrl(states, states.mean(axis=0), states.std(axis=0), 0.95, rng, inducing=6,
                iterations=3)
     before = gp.reward_features(states)
-    ctx = TrainingContext(None, None, demos, [], rng, 2, recent=[states[:7] + 0.02])
+    ctx = TrainingContext(None, None, demos, [], rng, 2, recent=[Rollout(states[:7] + 0.02, True)])
     gp.step(0, ctx)
     after = gp.reward_features(states)
     assert not torch.equal(before, after)
@@ -269,3 +269,38 @@ def test_the_oracle_row_trains_on_eq15_itself(grasp_bags):
                    TrainConfig(episodes=2, eval_every=1, warmup=20, clone_steps=50, updates=5),
                    seed=0)
     assert np.isfinite(result["final"]["mse"]) and result["walk"] == {}
+
+
+def test_a_terminal_last_state_is_absorbing_in_every_discounted_sum():
+    np.testing.assert_allclose(discount_weights(3, 0.9, False), [1.0, 0.9, 0.81])
+    np.testing.assert_allclose(discount_weights(3, 0.9, True), [1.0, 0.9, 8.1])
+    f = np.array([[1.0, 0.0], [0.0, 1.0], [1.0, 1.0]])
+    np.testing.assert_allclose(discounted_counts(f, 0.9, True), [9.1, 9.0])
+
+
+def test_the_critic_values_a_terminal_state_as_held_for_ever():
+    # one terminal transition, reward 1 in every state: mu = 1 + gamma / (1 - gamma) = 20
+    ones = lambda raw: torch.ones(len(raw), 1)  # noqa: E731
+    agent = Agent(np.zeros(9), np.ones(9), ones, 1, AgentConfig(critic_lr=1e-2), seed=0)
+    buffer = ReplayBuffer()
+    buffer.add_trajectory(np.zeros((2, 9)), np.zeros((1, 4)), terminal=True)
+    agent.update(np.ones(1), buffer, 1500)
+    assert float(agent.mu(np.zeros((1, 9)), np.zeros((1, 4)))[0, 0]) == pytest.approx(20.0, rel=0.05)
+
+
+def test_the_actor_step_moves_only_the_action_not_the_critics_view_of_the_state():
+    # A critic blind to the action and not trained: no action is better than another, so the
+    # actor's step must leave phi and the actor as they are (it raised every state's value by
+    # reshaping phi under the critic before).
+    agent = Agent(np.zeros(9), np.ones(9), lambda raw: torch.ones(len(raw), 1), 1,
+                  AgentConfig(critic_lr=0.0), seed=0)
+    with torch.no_grad():
+        agent.net.critic[0].weight[:, -4:] = 0.0  # the action's inputs
+    before = copy.deepcopy(agent.net.state_dict())
+    buffer = ReplayBuffer()
+    rng = np.random.default_rng(0)
+    buffer.add_trajectory(rng.normal(size=(20, 9)), rng.uniform(-1, 1, (19, 4)), terminal=True)
+    agent.update(np.ones(1), buffer, 3)
+    for name in ("phi", "actor"):
+        for key, value in getattr(agent.net, name).state_dict().items():
+            torch.testing.assert_close(value, before[f"{name}.{key}"], msg=f"{name}.{key} moved")

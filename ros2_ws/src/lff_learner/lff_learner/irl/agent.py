@@ -11,10 +11,15 @@ omega^T phi(s), learnt) or a fixed map given to the agent (the baselines' RBF fe
 reward; phi is then only the actor's and critic's state encoder). One update, for fixed
 weights omega (DDPG, [XLZ19] Sect. IV-C; target networks with Polyak averaging ``tau``)::
 
-    critic:  mu(s, a) -> f(s) + gamma * (done ? f(s') : mu'(s', A'(phi'(s'))))   (f detached)
-    actor:   maximise omega^T mu(s, A(phi(s)))
+    critic:  mu(s, a) -> f(s) + gamma * (done ? f(s') / (1 - gamma) : mu'(s', A'(phi'(s'))))
+    actor:   maximise omega^T C(M(phi(s)), A(phi(s)))   (the critic's state input phi detached)
 
-both losses also train phi (its gradient flows from both heads). Implemented in PyTorch
+(f detached). A terminal state s' is absorbing (the closed grasp is held, the fallen object
+stays down; :func:`~lff_learner.irl.context.discount_weights`): counted once, it made ending
+an episode early worth more than closing a grasp. Both losses train phi, the critic's through
+its state input and the actor's through the action only: through the critic's state input,
+the actor's step raised the critic's values of every state instead of choosing better actions
+(the critic then held one value everywhere). Implemented in PyTorch
 rather than with stable-baselines3's DDPG, whose critic is a scalar Q with no feature module:
 Algorithm 1 needs the vector critic mu and the shared phi.
 """
@@ -206,12 +211,13 @@ class Agent:
                     f, f2 = self.features(s), self.features(s2)
                 h2 = target_net.phi(z2)
                 nxt = target_net.mu_of_features(h2, target_net.actor(h2))
-                target = f + gamma * (d * f2 + (1.0 - d) * nxt)
+                target = f + gamma * (d * f2 / (1.0 - gamma) + (1.0 - d) * nxt)
             loss = torch.mean((net.mu_of_features(h, a_t) - target) ** 2)
             self.critic_opt.zero_grad()
             loss.backward()
             self.critic_opt.step()
-            q = self.net.mu(z, self.net.act(z)) @ w
+            h = net.phi(z)
+            q = net.mu_of_features(h.detach(), net.actor(h)) @ w
             actor_loss = -torch.mean(q)
             if self.config.bc_weight > 0.0:
                 zd, ad = self._bc

@@ -5,12 +5,13 @@ demonstrations' standardised states), r(s) = k(s, Z) K_ZZ^-1 u, with an ARD squa
 kernel k(x, y) = beta exp(-sum_d (x_d - y_d)^2 / (2 l_d^2)). Its values u and the kernel's
 log-hyperparameters maximise
 
-    mean_D sum_t gamma^t r(s_t) - mean_pi sum_t gamma^t r(s_t)       (MaxEnt's likelihood, whose
+    mean_D sum_t w_t r(s_t) - mean_pi sum_t w_t r(s_t)               (MaxEnt's likelihood, whose
                                                                       gradient is the difference
                                                                       of visitation frequencies,
                                                                       here from samples)
     - u^T K_ZZ^-1 u / 2 - log|K_ZZ| / 2                               (the GP prior of u)
 
+(w_t: gamma^t, a terminal last state absorbing: :func:`~lff_learner.irl.context.discount_weights`)
 by ``iterations`` Adam steps per training episode over the policy's last ``recent`` rollouts.
 Only D is used.
 """
@@ -19,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from lff_learner.irl.context import TrainingContext
+from lff_learner.irl.context import Rollout, TrainingContext, discount_weights
 from lff_learner.kmeans import weighted_kmeans
 
 
@@ -66,10 +67,13 @@ class GpIrl:
             return self._reward(torch.as_tensor(states, dtype=torch.float32),
                                 self._alpha)[:, None]
 
-    def _stack(self, trajectories) -> tuple[torch.Tensor, torch.Tensor]:
-        """The trajectories' states stacked (N, 9) and each state's weight gamma^t / n (N,)."""
-        states = torch.as_tensor(np.concatenate(trajectories), dtype=torch.float32)
-        weights = np.concatenate([self.gamma ** np.arange(len(s)) for s in trajectories])
+    def _stack(self, trajectories: list[Rollout]) -> tuple[torch.Tensor, torch.Tensor]:
+        """The trajectories' states stacked (N, 9) and each state's weight (N,): its
+        :func:`~lff_learner.irl.context.discount_weights` / n."""
+        states = torch.as_tensor(np.concatenate([t.states for t in trajectories]),
+                                 dtype=torch.float32)
+        weights = np.concatenate([discount_weights(len(t.states), self.gamma, t.terminal)
+                                  for t in trajectories])
         return states, torch.as_tensor(weights / len(trajectories), dtype=torch.float32)
 
     def _returns(self, stacked: tuple[torch.Tensor, torch.Tensor],
@@ -80,7 +84,7 @@ class GpIrl:
 
     def step(self, episode: int, ctx: TrainingContext) -> None:
         if self._demos is None:
-            self._demos = self._stack([d.states for d in ctx.successes])
+            self._demos = self._stack([Rollout(d.states, True) for d in ctx.successes])
         policy = self._stack(ctx.recent[-self.recent:])
         for _ in range(self.iterations):
             kzz, alpha = self._inducing()

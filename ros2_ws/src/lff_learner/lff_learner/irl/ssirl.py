@@ -1,7 +1,7 @@
 """SSIRL: semi-supervised apprenticeship learning ([VGL13], math.md §9) on fixed RBF features.
 
 Abbeel and Ng's max-margin apprenticeship learning with a transductive SVM: the feature
-expectations (sum_t gamma^t f(s_t)) of the successful demonstrations are labelled +1, those of
+expectations (sum_t gamma^t f(s_t), a terminal last state absorbing) of the successful demonstrations are labelled +1, those of
 the policies met so far (its rollouts, the last ``memory``) -1, and the failed demonstrations
 are the unlabelled trajectories, which the margin is pushed away from (the TSVM's symmetric
 hinge). Each training episode minimises
@@ -34,14 +34,14 @@ class SsIrl:
         self.b = 0.0
         self.omega = np.zeros(features.dim)
 
-    def _mu(self, states) -> np.ndarray:
-        return discounted_counts(self.features.numpy(states), self.gamma)
+    def _mu(self, states: np.ndarray, terminal: bool) -> np.ndarray:
+        return discounted_counts(self.features.numpy(states), self.gamma, terminal)
 
     def step(self, episode: int, ctx: TrainingContext) -> None:
         if not hasattr(self, "_positive"):
-            self._positive = np.array([self._mu(d.states) for d in ctx.successes])
-            self._unlabelled = np.array([self._mu(d.states) for d in ctx.failures])
-        negative = np.array([self._mu(s) for s in ctx.recent[-self.memory:]])
+            self._positive = np.array([self._mu(d.states, True) for d in ctx.successes])
+            self._unlabelled = np.array([self._mu(d.states, True) for d in ctx.failures])
+        negative = np.array([self._mu(*t) for t in ctx.recent[-self.memory:]])
         x = np.concatenate([self._positive, negative])
         y = np.concatenate([np.ones(len(self._positive)), -np.ones(len(negative))])
         w, b = self.w, self.b

@@ -30,7 +30,7 @@ from threadpoolctl import threadpool_limits
 from lff_sim_bridge.grasping import MAX_STEPS, GraspEnv
 from lff_learner.irl.agent import Agent, AgentConfig, ReplayBuffer
 from lff_learner.irl.birlf import PolicyWalk
-from lff_learner.irl.context import TrainingContext
+from lff_learner.irl.context import Rollout, TrainingContext
 from lff_learner.irl.demos import GraspDemo
 from lff_learner.irl.features import RbfFeatures
 from lff_learner.irl.gpirl import GpIrl
@@ -176,10 +176,9 @@ def _train(method_name: str, object: str, successes: Sequence[GraspDemo],
     for episode in range(config.episodes):
         if trains:
             record = env.rollout(explore, validate=False)
-            states_e = np.array(record.states)
-            buffer.add_trajectory(states_e, np.array(record.actions),
-                                  terminal=record.end in ("closed", "judged"))
-            ctx.recent.append(states_e)
+            rollout = Rollout(np.array(record.states), record.end in ("closed", "judged"))
+            buffer.add_trajectory(rollout.states, np.array(record.actions), rollout.terminal)
+            ctx.recent.append(rollout)
             agent.update(method.omega, buffer, config.updates)
             method.step(episode, ctx)
         if (episode + 1) % config.eval_every == 0 or episode == 0:
