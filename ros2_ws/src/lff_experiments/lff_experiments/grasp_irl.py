@@ -13,7 +13,9 @@ is scored against all of the object's successful demonstrations). The table give
 figure gives AVD against training episodes at 2:1 (Fig. 5), one panel per object. Two rows
 of ours come last (methods ``bc`` and ``oracle``, :mod:`lff_learner.irl.yardsticks`): the
 policy learner's clone of D alone, and its DDPG on the evaluation reward itself; what the IRL
-rows can be measured against.
+rows can be measured against. Two more (``demos_d``, ``demos_f``) score the training set's
+demonstrations themselves as if each were the policy's trajectory (no training): the MSE of a
+person's successful grasp and of a failed one. Their "grasps" cell counts demonstrations.
 
 Options: ``methods``, ``objects``, ``ratios`` (e.g. ``1:1,2:1,4:1``), ``total`` (60: the
 largest |Psi| whose 1:1 split the cuboid's 33 failures allow), ``episodes``, ``eval_every``,
@@ -34,7 +36,10 @@ RATIOS = {"1:1": (1, 1), "2:1": (2, 1), "4:1": (4, 1)}
 LABELS = {"birlf_a": "BIRLF-A", "birlf": "BIRLF", "birl": "BIRL", "ssirl": "SSIRL",
           "maxent": "MaxEntIRL", "gpirl": "GPIRL",
           # reference rows of ours (lff_learner.irl.yardsticks), last: the paper has none
-          "bc": "BC alone (ours)", "oracle": "DDPG on Eq. 15 (ours)"}
+          "bc": "BC alone (ours)", "oracle": "DDPG on Eq. 15 (ours)",
+          "demos_d": "D itself (ours)", "demos_f": "F itself (ours)"}
+DEMONSTRATION_ROWS = ("demos_d", "demos_f")
+"""Rows that score the training set's demonstrations themselves (no policy, no training)."""
 PAPER_MSE = {  # [XLZ19] Table I, % (cuboid, mug) at 1:1, 2:1, 4:1
     "birlf_a": ((0.90, 3.95), (0.72, 2.44), (0.84, 2.53)),
     "birlf": ((1.30, 5.88), (0.78, 3.12), (0.82, 3.93)),
@@ -52,11 +57,17 @@ def run_job(params: dict, rng_seed: np.random.SeedSequence) -> dict:
     from lff_learner.irl.agent import AgentConfig
     from lff_learner.irl.demos import load_grasp_demos, split_demos
     from lff_learner.irl.training import TrainConfig, train
+    from lff_learner.irl.yardsticks import demonstration_scores
 
     obj = params["object"]
     demos = load_grasp_demos(f"{params['bags']}/{obj}", obj)
     rng = np.random.default_rng(rng_seed)
     successes, failures = split_demos(demos, params["total"], RATIOS[params["ratio"]], rng)
+    if params["method"] in DEMONSTRATION_ROWS:
+        scored = successes if params["method"] == "demos_d" else failures
+        return {"method": params["method"], "object": obj, "curve": [],
+                "final": demonstration_scores(scored, [d for d in demos if d.success]),
+                "train_sizes": [len(successes), len(failures)]}
     config = TrainConfig(episodes=params["episodes"], eval_every=params["eval_every"],
                          clone_steps=params["clone_steps"],
                          agent=replace(AgentConfig(), bc_weight=params["bc_weight"]))
@@ -95,6 +106,13 @@ def make_jobs(options: dict[str, Any], seeds: list[int]) -> Iterator[tuple[str, 
                         "clone_steps": options["clone_steps"], "bags": options["bags"]})
 
 
+def _grasps(final: dict) -> tuple[int, int]:
+    """(successful grasps, grasps) of a job: its final policy's one, or a demonstration row's."""
+    if "trials" in final:
+        return final["grasped"], final["trials"]
+    return int(final["success"]), 1
+
+
 def reduce(results: list[JobResult], options: dict[str, Any]) -> Reduction:
     """Table I (MSE, AVD, successes per cell) and Fig. 5 (AVD curves at 2:1)."""
     from matplotlib.figure import Figure
@@ -120,9 +138,9 @@ def reduce(results: list[JobResult], options: dict[str, Any]) -> Reduction:
                 finals = [i["final"] for i in items]
                 paper = PAPER_MSE[method][list(RATIOS).index(ratio)][
                     ("cuboid", "mug").index(obj)] if method in PAPER_MSE else None
+                grasped, trials = np.sum([_grasps(f) for f in finals], axis=0, dtype=int)
                 row += [float(np.mean([f["mse"] for f in finals])), paper,
-                        float(np.mean([f["avd"] for f in finals])),
-                        f"{sum(f['success'] for f in finals)}/{len(finals)}"]
+                        float(np.mean([f["avd"] for f in finals])), f"{grasped}/{trials}"]
         rows.append(row)
     figure = Figure(figsize=(10, 4), layout="constrained")
     ratio = "2:1" if "2:1" in ratios else ratios[0]
@@ -130,7 +148,7 @@ def reduce(results: list[JobResult], options: dict[str, Any]) -> Reduction:
         ax = figure.add_subplot(1, len(objects), k + 1)
         for method in methods:
             items = cells.get((method, ratio, obj), [])
-            if not items:
+            if not items or not items[0]["curve"]:  # no curve: a row of demonstrations
                 continue
             episodes = [c["episode"] for c in items[0]["curve"]]
             avd = np.mean([[c["avd"] for c in i["curve"]] for i in items], axis=0)
