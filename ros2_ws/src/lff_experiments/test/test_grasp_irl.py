@@ -17,7 +17,8 @@ SHIPPED = Path(__file__).resolve().parents[4] / "bags" / "grasp" / "cuboid"
 def test_the_demonstration_rows_score_the_training_sets_own_demonstrations(tmp_path):
     kept = {True: [], False: []}
     for bag in sorted(p.parent for p in SHIPPED.glob("*/metadata.yaml")):
-        success = read_bag(bag, topics=["/lff/demo_info"]).messages["/lff/demo_info"][-1][1].success
+        info = read_bag(bag, topics=["/lff/demo_info"]).messages["/lff/demo_info"][-1][1]
+        success = info.success
         if len(kept[success]) < (8 if success else 4):
             kept[success].append(bag)
             shutil.copytree(bag, tmp_path / "cuboid" / bag.name)
@@ -51,5 +52,6 @@ def test_the_table_counts_grasps_of_final_policies_and_of_demonstrations():
     assert table["F itself (ours)"][grasps] == "0/20"
     assert table["D itself (ours)"][reduction.table.columns.index("2:1 cuboid paper %")] is None
     lines = reduction.figure.axes[0].get_lines()
-    assert [line.get_label() for line in lines if not line.get_label().startswith("_")] == ["BIRLF"]
+    labelled = [line.get_label() for line in lines if not line.get_label().startswith("_")]
+    assert labelled == ["BIRLF"]
     assert np.isfinite(lines[0].get_ydata()).all()

@@ -127,7 +127,8 @@ def test_the_gp_reward_follows_its_parameters_after_each_step():
     gp = GpIrl(states, states.mean(axis=0), states.std(axis=0), 0.95, rng, inducing=6,
                iterations=3)
     before = gp.reward_features(states)
-    ctx = TrainingContext(None, None, demos, [], rng, 2, recent=[Rollout(states[:7] + 0.02, True)])
+    ctx = TrainingContext(None, None, demos, [], rng, 2,
+                          recent=[Rollout(states[:7] + 0.02, True)])
     gp.step(0, ctx)
     after = gp.reward_features(states)
     assert not torch.equal(before, after)
@@ -285,7 +286,8 @@ def test_the_critic_values_a_terminal_state_as_held_for_ever():
     buffer = ReplayBuffer()
     buffer.add_trajectory(np.zeros((2, 9)), np.zeros((1, 4)), terminal=True)
     agent.update(np.ones(1), buffer, 1500)
-    assert float(agent.mu(np.zeros((1, 9)), np.zeros((1, 4)))[0, 0]) == pytest.approx(20.0, rel=0.05)
+    value = float(agent.mu(np.zeros((1, 9)), np.zeros((1, 4)))[0, 0])
+    assert value == pytest.approx(20.0, rel=0.05)
 
 
 def test_the_actor_step_moves_only_the_action_not_the_critics_view_of_the_state():

@@ -1,10 +1,10 @@
 """SSIRL: semi-supervised apprenticeship learning ([VGL13], math.md §9) on fixed RBF features.
 
 Abbeel and Ng's max-margin apprenticeship learning with a transductive SVM: the feature
-expectations (sum_t gamma^t f(s_t), a terminal last state absorbing) of the successful demonstrations are labelled +1, those of
-the policies met so far (its rollouts, the last ``memory``) -1, and the failed demonstrations
-are the unlabelled trajectories, which the margin is pushed away from (the TSVM's symmetric
-hinge). Each training episode minimises
+expectations (sum_t gamma^t f(s_t), a terminal last state absorbing) of the successful
+demonstrations are labelled +1, those of the policies met so far (its rollouts, the last
+``memory``) -1, and the failed demonstrations are the unlabelled trajectories, which the margin
+is pushed away from (the TSVM's symmetric hinge). Each training episode minimises
 
     |w|^2 / 2 + C sum_labelled max(0, 1 - y (w^T mu + b)) + C_u sum_unlabelled max(0, 1 - |w^T mu + b|)
 
