@@ -13,6 +13,8 @@ from typing import Callable, Sequence
 
 import numpy as np
 
+from lff_learner.irl.ground_truth import HullReward
+
 Reward = Callable[[np.ndarray], np.ndarray]
 
 
@@ -34,11 +36,19 @@ class Scorer:
     values of :func:`average_value_difference` and :func:`relative_reward_mse`."""
 
     def __init__(self, reward: Reward, demonstrations: Sequence[np.ndarray], span: float) -> None:
-        self._reward, self._span = reward, span
+        self.reward, self._span = reward, span
         self._demos = [reward(s) for s in demonstrations]
 
+    @classmethod
+    def on_eq15(cls, successes: Sequence[np.ndarray]) -> "Scorer":
+        """The evaluation of [XLZ19] Sect. V-E: Eq. 15 (:attr:`reward`) from the successful
+        demonstrations ``successes`` (each (T + 1, 9)), which the trajectories are compared
+        with."""
+        reward = HullReward(successes)
+        return cls(reward, successes, reward.span)
+
     def __call__(self, trajectory: np.ndarray) -> dict:
-        agent = self._reward(trajectory)
+        agent = self.reward(trajectory)
         return {"avd": _avd(self._demos, agent), "mse": _mse(self._demos, agent, self._span)}
 
 

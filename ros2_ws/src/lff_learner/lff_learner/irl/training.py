@@ -146,8 +146,8 @@ def _train(method_name: str, object: str, successes: Sequence[GraspDemo],
     successes = list(successes)
     states = np.concatenate([d.states for d in successes + failures])
     mean, std = states.mean(axis=0), states.std(axis=0)
-    reward = HullReward([d.states for d in evaluation])
-    method = make_method(method_name, successes, failures, mean, std, config, rng, reward)
+    score = Scorer.on_eq15([d.states for d in evaluation])
+    method = make_method(method_name, successes, failures, mean, std, config, rng, score.reward)
     trains = not isinstance(method, BehaviourCloning)
     agent = Agent(mean, std, method.reward_features, method.reward_dim, config.agent,
                   seed=int(rng.integers(2 ** 31)))
@@ -155,7 +155,6 @@ def _train(method_name: str, object: str, successes: Sequence[GraspDemo],
     for demo in successes + failures:
         buffer.add_trajectory(demo.states, demo.actions, terminal=True)
     ctx = TrainingContext(agent, buffer, successes, failures, rng, config.episodes)
-    score = Scorer(reward, [d.states for d in evaluation], reward.span)
     env = GraspEnv(object)
     demo_states = np.concatenate([d.states[:-1] for d in successes])
     demo_actions = np.concatenate([d.actions for d in successes])
@@ -182,7 +181,8 @@ def _train(method_name: str, object: str, successes: Sequence[GraspDemo],
             agent.update(method.omega, buffer, config.updates)
             method.step(episode, ctx)
         if (episode + 1) % config.eval_every == 0 or episode == 0:
-            scores = score(np.array(env.rollout(greedy, validate=False).states))
+            if trains or not curve:  # an untrained policy's rollout would only repeat itself
+                scores = score(np.array(env.rollout(greedy, validate=False).states))
             curve.append({"episode": episode + 1, **scores})
             if progress is not None:
                 progress(episode + 1, scores)

@@ -69,8 +69,7 @@ def demonstration_scores(demos: Sequence[GraspDemo], evaluation: Sequence[GraspD
     """
     if not demos:
         raise ValueError("demos: no demonstrations to score")
-    reward = HullReward([d.states for d in evaluation])
-    score = Scorer(reward, [d.states for d in evaluation], reward.span)
+    score = Scorer.on_eq15([d.states for d in evaluation])
     scores = [score(d.states) for d in demos]
     return {"avd": float(np.mean([s["avd"] for s in scores])),
             "mse": float(np.mean([s["mse"] for s in scores])),
