@@ -216,6 +216,31 @@ def test_bad_grasp_bags_are_refused_by_name_and_left_alone(grasp_bags, tmp_path)
     assert len(states) > 0
 
 
+@pytest.mark.parametrize("beta", [0.0, 1e9])
+def test_the_walk_reports_which_term_of_the_posterior_moved_it(grasp_bags, beta):
+    demos = load_grasp_demos(grasp_bags, "cuboid")
+    successes = [d for d in demos if d.success]
+    failures = [d for d in demos if not d.success]
+    walk = train("birlf", "cuboid", successes[:3], failures[:2], successes,
+                 TrainConfig(episodes=4, eval_every=4, warmup=20, clone_steps=50, updates=5,
+                             policy_iteration=5, beta=beta), seed=0)["walk"]
+    assert walk["proposals"] == 4 and walk["demo_term_change"] > 0.0
+    assert -1.0 <= walk["dU_first"] <= 1.0 and -1.0 <= walk["dU_last"] <= 1.0
+    if beta == 0.0:  # the potential is off: it never decides a move
+        assert walk["potential_change"] == 0.0 and walk["potential_outweighs"] == 0.0
+    else:  # every move that retrained the networks changed dU, and beta makes that decide
+        assert walk["potential_change"] > 1e3 and walk["potential_outweighs"] == 1.0
+
+
+def test_birl_has_no_potential_to_report(grasp_bags):
+    demos = load_grasp_demos(grasp_bags, "cuboid")
+    successes = [d for d in demos if d.success]
+    walk = train("birl", "cuboid", successes[:3], [], successes,
+                 TrainConfig(episodes=2, eval_every=2, warmup=20, clone_steps=50, updates=5,
+                             policy_iteration=5), seed=0)["walk"]
+    assert set(walk) == {"proposals", "accepted", "iterations_per_s"}
+
+
 def test_a_short_birlf_fit_runs_the_whole_loop(grasp_bags):
     demos = load_grasp_demos(grasp_bags, "cuboid")
     successes = [d for d in demos if d.success]

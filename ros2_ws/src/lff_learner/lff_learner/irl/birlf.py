@@ -75,6 +75,8 @@ class PolicyWalk:
             potential_pairs
         self.proposals = self.accepted = 0
         self.seconds = 0.0
+        self._changes: list[tuple[float, float]] = []
+        self._potentials: list[float] = []
         self._ready = False
 
     def _prepare(self, ctx: TrainingContext) -> None:
@@ -108,16 +110,38 @@ class PolicyWalk:
             out["dU"] = potential(agent.mu_table(*self._pot_d), agent.mu_table(*self._pot_f))
         return out
 
-    def log_posterior(self, omega: np.ndarray, mu: dict, episode: int, episodes: int) -> float:
-        """The log posterior of the module docstring (up to a constant)."""
+    def log_posterior_terms(self, omega: np.ndarray, mu: dict, episode: int, episodes: int
+                            ) -> tuple[float, ...]:
+        """The log posterior of the module docstring (up to a constant) as its addends, in Eqs.
+        6 and 14's order: alpha times the Boltzmann sum, then the potential's terms (none for
+        BIRL). Their sum, left to right, is the log posterior."""
         q_a = mu["a"] @ omega
         q_all = np.concatenate([q_a[:, None], mu["b"] @ omega], axis=1)
         boltzmann = float(np.sum(q_a - logsumexp(q_all, axis=1) + np.log(q_all.shape[1])))
         if self.variant == "birl":
-            return self.alpha * boltzmann
+            return (self.alpha * boltzmann,)
         if self.variant == "birlf":
-            return self.alpha * boltzmann + self.beta * mu["dU"]
-        return boltzmann + self.beta1 * mu["dU"] + self.beta2_at(episode, episodes) * abs(mu["dU"])
+            return self.alpha * boltzmann, self.beta * mu["dU"]
+        return boltzmann, self.beta1 * mu["dU"], self.beta2_at(episode, episodes) * abs(mu["dU"])
+
+    def summary(self) -> dict:
+        """What the chain did: proposals, accepted, PolicyWalk iterations per second; for BIRLF
+        and BIRLF-A also, over the proposals, the median size of each term's change of the log
+        acceptance ratio (``demo_term_change``: alpha times the Boltzmann sum's;
+        ``potential_change``: the potential's), the fraction of proposals whose potential change
+        was the larger (``potential_outweighs``), and the mean dU of the first and of the last
+        tenth of the proposals (``dU_first``, ``dU_last``)."""
+        out = {"proposals": self.proposals, "accepted": self.accepted,
+               "iterations_per_s": self.proposals / max(self.seconds, 1e-9)}
+        if self.uses_failures and self._changes:
+            changes = np.abs(np.array(self._changes))
+            tenth = max(len(self._potentials) // 10, 1)
+            out.update(demo_term_change=float(np.median(changes[:, 0])),
+                       potential_change=float(np.median(changes[:, 1])),
+                       potential_outweighs=float(np.mean(changes[:, 1] > changes[:, 0])),
+                       dU_first=float(np.mean(self._potentials[:tenth])),
+                       dU_last=float(np.mean(self._potentials[-tenth:])))
+        return out
 
     # -- one MCMC step -------------------------------------------------------------------------
 
@@ -128,22 +152,23 @@ class PolicyWalk:
             self._prepare(ctx)
         agent, rng = ctx.agent, ctx.rng
         mu = self._mu(agent)
-        current = self.log_posterior(self.omega, mu, episode, ctx.episodes)
+        current = self.log_posterior_terms(self.omega, mu, episode, ctx.episodes)
+        if self.uses_failures:
+            self._potentials.append(mu["dU"])
         proposal = self.omega + self.step_size * rng.normal(size=self.omega.shape)
         proposal /= np.linalg.norm(proposal)
         q_pi = mu["pi"][:self._n_success] @ proposal
         q_demo = mu["a"][:self._n_success] @ proposal
         self.proposals += 1
-        if np.any(q_pi < q_demo):
+        improve = bool(np.any(q_pi < q_demo))
+        if improve:
             snapshot = agent.snapshot()
             agent.update(proposal, ctx.buffer, self.policy_iteration)
-            new = self.log_posterior(proposal, self._mu(agent), episode, ctx.episodes)
-            if np.log(rng.uniform()) < new - current:
-                self.omega, self.accepted = proposal, self.accepted + 1
-            else:
-                agent.restore(snapshot)
-        else:
-            new = self.log_posterior(proposal, mu, episode, ctx.episodes)
-            if np.log(rng.uniform()) < new - current:
-                self.omega, self.accepted = proposal, self.accepted + 1
+            mu = self._mu(agent)
+        new = self.log_posterior_terms(proposal, mu, episode, ctx.episodes)
+        self._changes.append((new[0] - current[0], sum(new[1:]) - sum(current[1:])))
+        if np.log(rng.uniform()) < sum(new) - sum(current):
+            self.omega, self.accepted = proposal, self.accepted + 1
+        elif improve:
+            agent.restore(snapshot)
         self.seconds += time.perf_counter() - t0

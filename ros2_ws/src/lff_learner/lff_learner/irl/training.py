@@ -193,10 +193,7 @@ def _train(method_name: str, object: str, successes: Sequence[GraspDemo],
              "end": final_record.end}
     if policy_path is not None:
         agent.save_policy(policy_path)
-    walk = {}
-    if isinstance(method, PolicyWalk):
-        walk = {"proposals": method.proposals, "accepted": method.accepted,
-                "iterations_per_s": method.proposals / max(method.seconds, 1e-9)}
+    walk = method.summary() if isinstance(method, PolicyWalk) else {}
     return {"method": method_name, "object": object, "curve": curve, "final": final,
             "seconds": time.perf_counter() - t0, "walk": walk,
             "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
