@@ -20,7 +20,9 @@ person's successful grasp and of a failed one. Their "grasps" cell counts demons
 Options: ``methods``, ``objects``, ``ratios`` (e.g. ``1:1,2:1,4:1``), ``total`` (60: the
 largest |Psi| whose 1:1 split the cuboid's 33 failures allow), ``episodes``, ``eval_every``,
 ``bc_weight`` and ``clone_steps`` (the policy learner's behaviour-cloning terms, additions of
-ours shared by every method; 0 and 0 is [XLZ19]'s plain DDPG), ``bags``.
+ours shared by every method; 0 and 0 is [XLZ19]'s plain DDPG), ``alpha``, ``beta``, ``beta1``
+and ``beta2`` (the PolicyWalk likelihood's coefficients, Eqs. 4, 6 and 14; [XLZ19]'s values
+by default; a job's params carry the ones its row uses), ``bags``.
 """
 from __future__ import annotations
 
@@ -40,6 +42,10 @@ LABELS = {"birlf_a": "BIRLF-A", "birlf": "BIRLF", "birl": "BIRL", "ssirl": "SSIR
           "demos_d": "D itself (ours)", "demos_f": "F itself (ours)"}
 DEMONSTRATION_ROWS = ("demos_d", "demos_f")
 """Rows that score the training set's demonstrations themselves (no policy, no training)."""
+COEFFICIENTS = ("alpha", "beta", "beta1", "beta2")
+USES = {"birl": ("alpha",), "birlf": ("alpha", "beta"), "birlf_a": ("beta1", "beta2")}
+"""The PolicyWalk likelihood's options each row uses (Eqs. 4, 6 and 14), in its job params
+only: the stored results of the rows that do not use an option stay valid when it changes."""
 PAPER_MSE = {  # [XLZ19] Table I, % (cuboid, mug) at 1:1, 2:1, 4:1
     "birlf_a": ((0.90, 3.95), (0.72, 2.44), (0.84, 2.53)),
     "birlf": ((1.30, 5.88), (0.78, 3.12), (0.82, 3.93)),
@@ -70,7 +76,8 @@ def run_job(params: dict, rng_seed: np.random.SeedSequence) -> dict:
                 "train_sizes": [len(successes), len(failures)]}
     config = TrainConfig(episodes=params["episodes"], eval_every=params["eval_every"],
                          clone_steps=params["clone_steps"],
-                         agent=replace(AgentConfig(), bc_weight=params["bc_weight"]))
+                         agent=replace(AgentConfig(), bc_weight=params["bc_weight"]),
+                         **{name: params[name] for name in COEFFICIENTS if name in params})
     result = train(params["method"], obj, successes, failures,
                    [d for d in demos if d.success], config, int(rng.integers(2 ** 31)))
     result.pop("config")
@@ -94,16 +101,22 @@ def make_jobs(options: dict[str, Any], seeds: list[int]) -> Iterator[tuple[str, 
     for name in ("total", "episodes", "eval_every"):
         if options[name] < 1:
             raise ExperimentError(f"option {name!r} must be >= 1, got {options[name]}")
+    for name in COEFFICIENTS:  # the option parser has refused non-finite values
+        if options[name] < 0.0 or (name == "alpha" and options[name] == 0.0):
+            raise ExperimentError(f"option {name!r} must be {'> 0' if name == 'alpha' else '>= 0'}"
+                                  f", got {options[name]}")
     for method in methods:
         for obj in objects:
             for ratio in ratios:
                 for seed in seeds:
-                    yield (f"{method}-{obj}-{ratio.replace(':', 'to')}-s{seed}", {
+                    params = {
                         "method": method, "object": obj, "ratio": ratio, "seed": seed,
                         "total": options["total"], "episodes": options["episodes"],
                         "eval_every": options["eval_every"],
                         "bc_weight": options["bc_weight"],
-                        "clone_steps": options["clone_steps"], "bags": options["bags"]})
+                        "clone_steps": options["clone_steps"], "bags": options["bags"]}
+                    params.update({name: options[name] for name in USES.get(method, ())})
+                    yield f"{method}-{obj}-{ratio.replace(':', 'to')}-s{seed}", params
 
 
 def _grasps(final: dict) -> tuple[int, int]:
@@ -175,6 +188,10 @@ EXPERIMENT = register(Experiment(
         "eval_every": Option(2, "episodes between two AVD points"),
         "bc_weight": Option(2.5, "the actor's behaviour-cloning weight (ours; 0: plain DDPG)"),
         "clone_steps": Option(500, "behaviour-cloning steps before training (ours; 0: none)"),
+        "alpha": Option(1.0, "PolicyWalk: the demonstrations' confidence alpha (Eq. 6)"),
+        "beta": Option(1e2, "BIRLF: the potential's coefficient beta (Eq. 6)"),
+        "beta1": Option(1e2, "BIRLF-A: beta1 (Eq. 14)"),
+        "beta2": Option(1e3, "BIRLF-A: beta2 at the start, annealed to beta1 (Eq. 14)"),
         "bags": Option("bags/grasp", "directory of <object>/ bag directories"),
     },
     default_seeds=1,

@@ -4,17 +4,19 @@ import shutil
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from lff_common.bags import read_bag
 from lff_experiments import registry
-from lff_experiments.experiment import Job, JobResult
+from lff_experiments.experiment import ExperimentError, Job, JobResult
 from lff_experiments.seeding import job_seed
 
 EXPERIMENT = registry.get("grasp_irl")
 SHIPPED = Path(__file__).resolve().parents[4] / "bags" / "grasp" / "cuboid"
 
 
-def test_the_demonstration_rows_score_the_training_sets_own_demonstrations(tmp_path):
+def _copy_shipped(tmp_path):
+    """8 successful and 4 failed cuboid bags in ``tmp_path/cuboid``."""
     kept = {True: [], False: []}
     for bag in sorted(p.parent for p in SHIPPED.glob("*/metadata.yaml")):
         info = read_bag(bag, topics=["/lff/demo_info"]).messages["/lff/demo_info"][-1][1]
@@ -24,6 +26,10 @@ def test_the_demonstration_rows_score_the_training_sets_own_demonstrations(tmp_p
             shutil.copytree(bag, tmp_path / "cuboid" / bag.name)
         if len(kept[True]) + len(kept[False]) == 12:
             break
+
+
+def test_the_demonstration_rows_score_the_training_sets_own_demonstrations(tmp_path):
+    _copy_shipped(tmp_path)
     options = EXPERIMENT.resolve_options({"methods": "demos_d,demos_f", "objects": "cuboid",
                                           "ratios": "2:1", "total": "6", "bags": str(tmp_path)})
     jobs = EXPERIMENT.jobs(options, [1])
@@ -34,6 +40,31 @@ def test_the_demonstration_rows_score_the_training_sets_own_demonstrations(tmp_p
     assert d["train_sizes"] == f["train_sizes"] == [4, 2]
     # a person's successful grasp scores like the other successes; a failed one does not
     assert d["final"]["mse"] < 5.0 < 15.0 < f["final"]["mse"]  # measured: 2.9 and 27.2
+
+
+def test_the_policy_walk_coefficients_reach_its_rows_likelihood_and_no_other_row(tmp_path):
+    _copy_shipped(tmp_path)
+    given = {"methods": "birlf,birlf_a,birl,maxent", "objects": "cuboid", "ratios": "2:1",
+             "total": "6", "episodes": "2", "eval_every": "2", "clone_steps": "50",
+             "bags": str(tmp_path)}
+    walks = {}
+    for beta in ("0", "1e9"):
+        jobs = EXPERIMENT.jobs(EXPERIMENT.resolve_options({**given, "beta": beta}), [1])
+        birlf, birlf_a, birl, maxent = jobs
+        assert (birlf.params["alpha"], birlf.params["beta"]) == (1.0, float(beta))
+        assert (birlf_a.params["beta1"], birlf_a.params["beta2"]) == (1e2, 1e3)
+        assert birl.params["alpha"] == 1.0
+        coefficients = {"alpha", "beta", "beta1", "beta2"}
+        assert set(birlf_a.params) & coefficients == {"beta1", "beta2"}
+        assert set(birl.params) & coefficients == {"alpha"}
+        assert not set(maxent.params) & coefficients
+        walks[beta] = EXPERIMENT.job_function(birlf.params, job_seed(0, birlf.index))["walk"]
+    assert walks["0"]["potential_change"] == 0.0 and walks["0"]["potential_outweighs"] == 0.0
+    assert walks["1e9"]["potential_outweighs"] == 1.0
+    for name, value, expected in (("beta", "-1", ">= 0, got -1.0"), ("alpha", "0", "> 0, got 0.0"),
+                                  ("beta2", "nan", "finite, got 'nan'")):
+        with pytest.raises(ExperimentError, match=f"option '{name}' must be {expected}"):
+            EXPERIMENT.jobs(EXPERIMENT.resolve_options({**given, name: value}), [1])
 
 
 def test_the_table_counts_grasps_of_final_policies_and_of_demonstrations():
