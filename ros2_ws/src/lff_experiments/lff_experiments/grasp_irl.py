@@ -5,9 +5,13 @@
 
 One job per method, object, |D|:|F| ratio and seed: a training set of ``total``
 demonstrations at that ratio drawn from the object's shipped bags (``bags/grasp/<object>``,
-[XLZ19]'s 120: cuboid 87 successes / 33 failures, mug 76 / 44) by the job's seed, then
+[XLZ19]'s 120: cuboid 87 successes / 33 failures, mug 76 / 44), then
 :func:`lff_learner.irl.training.train` (the methods that use only D get D's part; every method
-is scored against all of the object's successful demonstrations). The table gives, per method
+is scored against all of the object's successful demonstrations). The training set and the
+training's seed (networks, exploration) come from a seed shared by every method of one object,
+ratio and replication seed (:func:`lff_experiments.seeding.shared_seed`): the rows of a cell
+differ in their method alone, and ``--option methods=...`` reproduces a full run's rows. A
+job's result names its training set's bags (``train_set``: D and F). The table gives, per method
 (Table I's rows) and ratio x object, the final MSE of the relative reward difference [%]
 (mean over seeds), then the final AVD and how many final policies' grasps succeeded; the
 figure gives AVD against training episodes at 2:1 (Fig. 5), one panel per object. Two rows
@@ -26,15 +30,18 @@ by default; a job's params carry the ones its row uses), ``bags``.
 """
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any, Iterator
 
 import numpy as np
 
 from .experiment import Experiment, ExperimentError, JobResult, Option, Reduction
 from .registry import register
+from .seeding import shared_seed
 from .table import Table
 
 RATIOS = {"1:1": (1, 1), "2:1": (2, 1), "4:1": (4, 1)}
+OBJECTS = ("cuboid", "mug")
 LABELS = {"birlf_a": "BIRLF-A", "birlf": "BIRLF", "birl": "BIRL", "ssirl": "SSIRL",
           "maxent": "MaxEntIRL", "gpirl": "GPIRL",
           # reference rows of ours (lff_learner.irl.yardsticks), last: the paper has none
@@ -67,13 +74,17 @@ def run_job(params: dict, rng_seed: np.random.SeedSequence) -> dict:
 
     obj = params["object"]
     demos = load_grasp_demos(f"{params['bags']}/{obj}", obj)
-    rng = np.random.default_rng(rng_seed)
-    successes, failures = split_demos(demos, params["total"], RATIOS[params["ratio"]], rng)
+    ratio = RATIOS[params["ratio"]]
+    rng = np.random.default_rng(shared_seed(rng_seed, (OBJECTS.index(obj), *ratio,
+                                                       params["seed"])))
+    successes, failures = split_demos(demos, params["total"], ratio, rng)
+    train_set = {"D": [Path(d.name).name for d in successes],
+                 "F": [Path(d.name).name for d in failures]}
     if params["method"] in DEMONSTRATION_ROWS:
         scored = successes if params["method"] == "demos_d" else failures
         return {"method": params["method"], "object": obj, "curve": [],
                 "final": demonstration_scores(scored, [d for d in demos if d.success]),
-                "train_sizes": [len(successes), len(failures)]}
+                "train_sizes": [len(successes), len(failures)], "train_set": train_set}
     config = TrainConfig(episodes=params["episodes"], eval_every=params["eval_every"],
                          clone_steps=params["clone_steps"],
                          agent=replace(AgentConfig(), bc_weight=params["bc_weight"]),
@@ -81,7 +92,7 @@ def run_job(params: dict, rng_seed: np.random.SeedSequence) -> dict:
     result = train(params["method"], obj, successes, failures,
                    [d for d in demos if d.success], config, int(rng.integers(2 ** 31)))
     result.pop("config")
-    return result
+    return {**result, "train_set": train_set}
 
 
 def _list(options: dict, name: str, allowed) -> list[str]:
@@ -96,7 +107,7 @@ def _list(options: dict, name: str, allowed) -> list[str]:
 def make_jobs(options: dict[str, Any], seeds: list[int]) -> Iterator[tuple[str, dict]]:
     """One job per method, object, ratio and seed: keys ``<method>-<object>-<d>to<f>-s<seed>``."""
     methods = _list(options, "methods", LABELS)
-    objects = _list(options, "objects", ("cuboid", "mug"))
+    objects = _list(options, "objects", OBJECTS)
     ratios = _list(options, "ratios", RATIOS)
     for name in ("total", "episodes", "eval_every"):
         if options[name] < 1:
@@ -150,7 +161,7 @@ def reduce(results: list[JobResult], options: dict[str, Any]) -> Reduction:
                 items = cells.get((method, ratio, obj), [])
                 finals = [i["final"] for i in items]
                 paper = PAPER_MSE[method][list(RATIOS).index(ratio)][
-                    ("cuboid", "mug").index(obj)] if method in PAPER_MSE else None
+                    OBJECTS.index(obj)] if method in PAPER_MSE else None
                 grasped, trials = np.sum([_grasps(f) for f in finals], axis=0, dtype=int)
                 row += [float(np.mean([f["mse"] for f in finals])), paper,
                         float(np.mean([f["avd"] for f in finals])), f"{grasped}/{trials}"]

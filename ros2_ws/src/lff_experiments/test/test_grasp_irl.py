@@ -42,6 +42,33 @@ def test_the_demonstration_rows_score_the_training_sets_own_demonstrations(tmp_p
     assert d["final"]["mse"] < 5.0 < 15.0 < f["final"]["mse"]  # measured: 2.9 and 27.2
 
 
+def test_every_method_of_a_cell_trains_on_one_training_set_whatever_runs_beside_it(tmp_path):
+    _copy_shipped(tmp_path)
+    given = {"objects": "cuboid", "ratios": "2:1", "total": "6", "episodes": "1",
+             "eval_every": "1", "clone_steps": "5", "bags": str(tmp_path)}
+
+    def results(methods, seeds=(1,), experiment_seed=0):
+        jobs = EXPERIMENT.jobs(EXPERIMENT.resolve_options({**given, "methods": methods}), seeds)
+        return {j.key: EXPERIMENT.job_function(j.params, job_seed(experiment_seed, j.index))
+                for j in jobs}
+
+    full = results("demos_d,demos_f,bc,maxent")
+    sets = {key: result["train_set"] for key, result in full.items()}
+    assert len({str(s) for s in sets.values()}) == 1
+    assert [len(s) for s in sets["bc-cuboid-2to1-s1"].values()] == [4, 2]
+    # a run of one method, at another index, reproduces that method's row of the full run
+    alone = results("maxent")["maxent-cuboid-2to1-s1"]
+    measured = {"seconds", "peak_rss_mib"}  # the machine's, not the method's
+    assert {k: v for k, v in alone.items() if k not in measured} == \
+        {k: v for k, v in full["maxent-cuboid-2to1-s1"].items() if k not in measured}
+    # other replication seeds and another experiment seed draw other sets
+    others = results("demos_d", seeds=(1, 2, 3, 4))
+    assert len({str(r["train_set"]) for r in others.values()}) > 1
+    assert any(results("demos_d", seeds=(s,), experiment_seed=5)[f"demos_d-cuboid-2to1-s{s}"]
+               ["train_set"] != others[f"demos_d-cuboid-2to1-s{s}"]["train_set"]
+               for s in (1, 2, 3, 4))
+
+
 def test_the_policy_walk_coefficients_reach_its_rows_likelihood_and_no_other_row(tmp_path):
     _copy_shipped(tmp_path)
     given = {"methods": "birlf,birlf_a,birl,maxent", "objects": "cuboid", "ratios": "2:1",

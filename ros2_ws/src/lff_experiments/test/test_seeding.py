@@ -32,3 +32,18 @@ def test_seed_record_is_json():
 def test_bad_seed_or_index_is_named(seed, index, bad):
     with pytest.raises(ValueError, match=bad):
         job_seed(seed, index)
+
+
+def test_a_shared_seed_depends_on_the_experiment_seed_and_key_not_on_the_job():
+    from lff_experiments.seeding import shared_seed
+    state = lambda seed: seed.generate_state(4).tolist()
+    assert state(shared_seed(job_seed(3, 0), (1, 2))) == state(shared_seed(job_seed(3, 17), (1, 2)))
+    assert state(shared_seed(job_seed(3, 0), (1, 2))) != state(shared_seed(job_seed(4, 0), (1, 2)))
+    assert state(shared_seed(job_seed(3, 0), (1, 2))) != state(shared_seed(job_seed(3, 0), (2, 1)))
+    # never a job's seed, nor a child a job spawns from its own
+    jobs = [job_seed(3, i) for i in range(50)]
+    taken = {tuple(state(s)) for j in jobs for s in (j, *j.spawn(3))}
+    assert tuple(state(shared_seed(jobs[0], (0,)))) not in taken
+    for bad in ((), (-1,), (1.0,)):
+        with pytest.raises(ValueError, match="key"):
+            shared_seed(jobs[0], bad)
