@@ -231,8 +231,11 @@ def test_each_platform_has_the_six_players_who_tried_until_they_succeeded(platfo
         "/lff/trial_parameters": len(first), "/lff/trial_outcome": len(first),
         "/lff/demo_info": 1}
     # a player's attempts are what the platform gives for their theta: replay a first and a
-    # last one
+    # last one. The labels match exactly; the reward to 5 %, as MuJoCo's arithmetic differs in
+    # the last bits between CPUs and a rolling ball carries that to where it stops (golf rewards
+    # replayed on two machines of ours differed by up to 1.8 %, no label changed).
     for attempt in (first[0], first[-1]):
         o = platform.attempt(attempt.parameters.values).outcome
-        assert (o.success, o.failure_mode, o.reward) == (
-            attempt.outcome.success, attempt.outcome.failure_mode, attempt.outcome.reward)
+        assert (o.success, o.failure_mode) == (attempt.outcome.success,
+                                               attempt.outcome.failure_mode)
+        assert o.reward == pytest.approx(attempt.outcome.reward, rel=0.05)

@@ -1,5 +1,4 @@
 """Sample-and-merge ([GB12] Sect. 3.3.1, 4.3): constant cost, movement towards the trial, weights."""
-import time
 
 import numpy as np
 import pytest
@@ -21,10 +20,9 @@ def base():
 
 
 def test_cost_does_not_grow_with_the_number_of_merged_trials(base):
-    """Counted and timed: the EM of every update sees the same number of points for the same
-    number of iterations, and the 20th update takes no longer than 1.3 x the 1st. Timed by the
-    fastest of 15 interleaved repeats each: load only ever adds time, so the minimum is the
-    cost of the work itself and a busy machine does not fail the test."""
+    """Counted, not timed (a timing belongs in a benchmark): the EM of every update sees the
+    same number of points for the same number of iterations, however many trials were merged
+    before it."""
     rng = np.random.default_rng(1)
     trials = [curve(rng, 200, offset=0.1) for _ in range(20)]
     models = [base]
@@ -32,17 +30,6 @@ def test_cost_does_not_grow_with_the_number_of_merged_trials(base):
         models.append(sample_and_merge(models[-1], trial, random_state=i))
     assert {m.n_points_ for m in models[1:]} == {200 + 200}
     assert {m.n_iter_ for m in models[1:]} == {15}
-
-    def seconds(model, trial):
-        start = time.perf_counter()
-        sample_and_merge(model, trial, random_state=0)
-        return time.perf_counter() - start
-
-    first, last = [], []
-    for _ in range(15):
-        first.append(seconds(models[0], trials[0]))
-        last.append(seconds(models[19], trials[19]))
-    assert min(last) <= 1.3 * min(first)
 
 
 def test_merging_a_trial_moves_the_density_towards_it(base):
