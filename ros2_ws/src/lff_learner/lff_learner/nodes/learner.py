@@ -18,15 +18,17 @@ messages.
 
 Threads and processes: the 500 Hz stream has a node of its own (``_learner_stream``, hidden by
 its underscore) served in the main thread by a lean wait loop instead of an executor
-(:class:`lff_common.ros.stream_loop.SubscriptionLoop`: rclpy's executors spend more per message
-than the stream's own work at 1 kHz). The services run on the ``learner`` node in two
-other threads, fits and updates in one (they take up to seconds) and everything else in the
-other, so neither a fit nor a query waits for the other; the work of a fit or an update runs in
-a worker process, so that its seconds of EM never hold the interpreter's lock the stream needs.
+(:class:`lff_common.ros.stream_loop.StreamLoop`: rclpy's executors spend more per message
+than the stream's own work at 1 kHz). ``~/query_velocity`` is that node's too, under the
+learner's name, and is answered in the same loop between states: a query computing in another
+thread would make each state wait for the interpreter's lock. The other services run on the
+``learner`` node in two other threads, fits and updates in one (they take up to seconds) and
+starting and stopping trials in the other; the work of a fit or an update runs in a worker
+process, so that its seconds of EM never hold the interpreter's lock the stream needs.
 The interpreter hands its lock between threads every 0.5 ms (instead of 5 ms), which bounds
-what a query computing beside the stream can delay a command by. ``stream_priority`` > 0 runs the
-stream's thread alone under SCHED_FIFO (:mod:`lff_common.realtime`; the services' threads and the
-worker keep normal priority).
+what the services' threads can delay a command by. ``stream_priority`` > 0 runs the
+stream's thread (states and queries) alone under SCHED_FIFO (:mod:`lff_common.realtime`; the
+other services' threads and the worker keep normal priority).
 """
 from __future__ import annotations
 
@@ -47,7 +49,7 @@ from lff_common.ros.parameters import declare_parameters
 from lff_common.ros.qos import profile
 from lff_common.ros.startup import run_node, spin_in_thread
 from lff_common.realtime import set_thread_priority
-from lff_common.ros.stream_loop import SubscriptionLoop
+from lff_common.ros.stream_loop import StreamLoop
 from lff_common.worker import Worker
 from lff_learner.config import LEARNER
 from lff_learner.server import Answer, ModelServer, ModelSummary
@@ -80,20 +82,21 @@ class LearnerNode(Node):
                                 start_parameter_services=False)
         self._command_pub = self.stream_node.create_publisher(
             Float64MultiArray, config.command_topic, profile(interfaces.SENSOR_DATA))
-        self.stream_loop = SubscriptionLoop(self.stream_node, JointState, config.state_topic,
-                                            profile(interfaces.SENSOR_DATA), self._on_state)
+        self.stream_loop = StreamLoop(self.stream_node, JointState, config.state_topic,
+                                      profile(interfaces.SENSOR_DATA), self._on_state)
+        self.stream_loop.add_service(QueryVelocity,
+                                     f"{self.get_fully_qualified_name()}/query_velocity",
+                                     self._on_query)
         self._sequence: int | None = None  # the last state's publication sequence number
         self._trial_dropped = 0
         self._answered = self._dropped = 0
-        models, serving = MutuallyExclusiveCallbackGroup(), MutuallyExclusiveCallbackGroup()
+        models, trials = MutuallyExclusiveCallbackGroup(), MutuallyExclusiveCallbackGroup()
         self.create_service(FitModel, "~/fit", self._on_fit, callback_group=models)
         self.create_service(UpdateModel, "~/update", self._on_update, callback_group=models)
-        self.create_service(QueryVelocity, "~/query_velocity", self._on_query,
-                            callback_group=serving)
         self.create_service(Trigger, "~/start_trial", self._on_start_trial,
-                            callback_group=serving)
+                            callback_group=trials)
         self.create_service(Trigger, "~/stop_trial", self._on_stop_trial,
-                            callback_group=serving)
+                            callback_group=trials)
         answer = self.server.start_up()
         self._log(answer)
         self._publish_status(answer.message)
