@@ -15,6 +15,9 @@ waiting for a core under the load, is not charged to the node it measures). Meas
 
 (a) the echo node, a node that copies the positions to the command topic: the floor that rclpy
     and DDS set on this machine (replies carry the sequence number, so matching is exact);
+(a') unless --no-load, the same echo beside the load below, which a learner that streams
+    nothing (it listens on another topic) serves: what the load costs any node on the 2 cores
+    (the fit's worker process takes one core, the query clients' process much of the other);
 (b) the learner node streaming DMM velocities, K = 8, from a model fitted on
     - D = 1: the shipped FlipUp demonstrations (bags/flipup/), states replayed from them;
     - D = 7: two synthetic 7-joint WAM demonstrations (too little / too much), written to bags;
@@ -31,9 +34,9 @@ waiting for a core under the load, is not charged to the node it measures). Meas
 
 Printed per case: replies, drops (states without a reply, as the pinger counts them, and as the
 learner's ~/status counts them from its publisher's sequence numbers), p50 / p99 / max round trip
-[ms], and the ratio learner/echo of p50 and p99. Targets: no drops, learner p99 within 1.25 x the
-echo's p99. The machine is shared: compare numbers from the same run. ``--priority N`` runs the
-learner's stream thread (its ``stream_priority``), the echo's thread and the pinger (the robot
+[ms], and the ratios learner/echo of p50 and p99, against the echo alone and the loaded echo.
+Targets: no drops, learner p99 within 1.25 x the echo's p99. The machine is shared: compare
+numbers from the same run. ``--priority N`` runs the learner's stream thread (its ``stream_priority``), the echo's thread and the pinger (the robot
 driver's side) under SCHED_FIFO N (:mod:`lff_common.realtime`; where that is refused, each says
 so and runs at normal priority).
 """
@@ -334,40 +337,47 @@ def replay_states(bags: list[str], joints: list[str] | None) -> tuple[np.ndarray
 
 
 def measure(case: str, group, workdir: Path, seconds: float, rate: float, joints: list[str],
-            states: np.ndarray, learner_params: dict | None, load: bool, priority: int
-            ) -> tuple[np.ndarray, int, int | None]:
-    """Round trips [ms], the pinger's drops and the learner's own count of drops."""
+            states: np.ndarray, learner_params: dict | None, load: bool, priority: int,
+            load_learner: dict | None = None) -> tuple[np.ndarray, int, int | None]:
+    """Round trips [ms], the pinger's drops and the learner's own count of drops.
+
+    ``learner_params`` None: the echo, beside ``load_learner`` (the parameters of a learner that
+    streams nothing, for the load to work on) when ``load``."""
     from lff_common.processes import ros2_run
 
     states_file = workdir / f"{case}_states.npy"
     np.save(states_file, states)
     result_file = workdir / f"{case}.json"
-    loader = None
-    if learner_params is None:
-        node = group.start(f"{case}_echo", [sys.executable, __file__, "--role", "echo",
-                                            "--priority", str(priority)])
-    else:
-        node = group.start(f"{case}_learner", ros2_run("lff_learner", "learner",
-                                                       {**learner_params,
-                                                        "stream_priority": priority}))
-        if not node.wait_for_output("fitted", 120):
-            raise SystemExit(f"{case}: the learner did not fit:\n{node.log_text()}")
+    loader = learner = None
+    if learner_params is not None or load:
+        # the echo under load: a learner that streams nothing (it listens elsewhere) does the
+        # load's fit and answers its queries, on the same machine as the echo
+        params = learner_params or {**load_learner, "state_topic": "/bench/unused"}
+        learner = group.start(f"{case}_learner", ros2_run("lff_learner", "learner",
+                                                          {**params,
+                                                           "stream_priority": priority}))
+        if not learner.wait_for_output("fitted", 120):
+            raise SystemExit(f"{case}: the learner did not fit:\n{learner.log_text()}")
         if load:
             loader = group.start(f"{case}_load", [
                 sys.executable, __file__, "--role", "load", "--seconds", str(seconds),
-                "--bags", json.dumps(list(learner_params["demo_bags"]))])
+                "--bags", json.dumps(list(params["demo_bags"]))])
             if not loader.wait_for_output("load running", 60):
                 raise SystemExit(f"{case}: the load did not start:\n{loader.log_text()}")
             time.sleep(1.0)  # the long fit is under way before the trial starts
+    echo = None
+    if learner_params is None:
+        echo = group.start(f"{case}_echo", [sys.executable, __file__, "--role", "echo",
+                                            "--priority", str(priority)])
     pinger = group.start(f"{case}_pinger", [
         sys.executable, __file__, "--role", "pinger", "--joints", json.dumps(joints),
         "--states", str(states_file), "--seconds", str(seconds), "--result", str(result_file),
         "--rate", str(rate), "--priority", str(priority),
         *([] if learner_params is None else ["--start-trial"])])
     pinger.popen.wait(seconds + 120)
-    if loader is not None:
-        loader.stop()
-    node.stop()
+    for process in (loader, echo, learner):
+        if process is not None:
+            process.stop()
     if not result_file.exists():
         raise SystemExit(f"{case}: the pinger wrote no result:\n{pinger.log_text()}")
     result = json.loads(result_file.read_text())
@@ -419,37 +429,41 @@ def main() -> None:
         # auto_stop off: the stream runs the whole measurement, not one trial's length
         fixed_k = {"k_min": 8, "k_max": 8, "restarts": 3, "method": "dmm", "auto_stop": False,
                    "first_step": "mean"}
-        cases = [
-            ("echo", d1_joints, np.column_stack([np.zeros(len(d1_states)), d1_states]), None),
-            ("learner D=1", d1_joints, d1_states, {**fixed_k, "demo_bags": flipup}),
-            ("learner D=7", d7_joints, d7_states, {**fixed_k, "demo_bags": wam_bags}),
-        ]
+        d1_params = {**fixed_k, "demo_bags": flipup}
         load = not args.no_load
+        echo_states = np.column_stack([np.zeros(len(d1_states)), d1_states])
+        # (case, joints, states, learner parameters (None: the echo), under the load)
+        cases = [("echo", d1_joints, echo_states, None, False),
+                 *([("echo, loaded", d1_joints, echo_states, None, True)] if load else []),
+                 ("learner D=1", d1_joints, d1_states, d1_params, load),
+                 ("learner D=7", d7_joints, d7_states, {**fixed_k, "demo_bags": wam_bags}, load)]
         print(f"{args.seconds:g} s of /joint_states per case; round trip to the command reply "
-              f"[ms]; {'a long fit and two query clients beside the stream' if load else 'no load'}")
+              f"[ms]; {'a long fit and two query clients beside the learner' if load else 'no load'}"
+              f"{' (and beside the loaded echo)' if load else ''}")
         print(f"{'rate':>6} {'case':<14}{'replies':>9}{'drops':>7}{'counted':>9}{'p50':>8}"
               f"{'p99':>8}{'max':>8}")
         for rate in args.rates:
             results = {}
-            for case, joints, states, params in cases:
+            for case, joints, states, params, loaded in cases:
+                model_dir = str(workdir / f"m{len(results)}_{rate:g}")
                 if params is None:  # the echo gets a sequence number as an extra first joint
                     joints = ["bench/seq", *joints]
                 else:
-                    params = {**params, "model_dir": str(workdir / f"m{len(results)}_{rate:g}")}
-                name = f"{case.replace(' ', '_').replace('=', '')}_{rate:g}"
+                    params = {**params, "model_dir": model_dir}
+                name = f"{case.replace(' ', '_').replace('=', '').replace(',', '')}_{rate:g}"
                 rtt, drops, counted = measure(name, group, workdir, args.seconds, rate,
-                                              joints, states, params, load, args.priority)
+                                              joints, states, params, loaded, args.priority,
+                                              {**d1_params, "model_dir": model_dir})
                 results[case] = rtt
                 print(f"{rate:>6g} {case:<14}{len(rtt):>9}{drops:>7}"
                       f"{'-' if counted is None else counted:>9}{np.percentile(rtt, 50):>8.3f}"
                       f"{np.percentile(rtt, 99):>8.3f}{rtt.max():>8.3f}", flush=True)
-            echo = results["echo"]
             for case in ("learner D=1", "learner D=7"):
                 r = results[case]
-                print(f"{rate:>6g} {case} / echo: p50 x"
-                      f"{np.percentile(r, 50) / np.percentile(echo, 50):.2f}, p99 x"
-                      f"{np.percentile(r, 99) / np.percentile(echo, 99):.2f}", flush=True)
-
+                print(f"{rate:>6g} {case} / " + ", ".join(
+                    f"{echo}: p50 x{np.percentile(r, 50) / np.percentile(results[echo], 50):.2f}"
+                    f", p99 x{np.percentile(r, 99) / np.percentile(results[echo], 99):.2f}"
+                    for echo in ("echo", "echo, loaded") if echo in results), flush=True)
 
 if __name__ == "__main__":
     main()
