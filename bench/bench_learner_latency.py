@@ -32,8 +32,13 @@ waiting for a core under the load, is not charged to the node it measures). Meas
     later replies (one period each): that is what this benchmark did before, and its "the
     stream falls 0.43 s behind under load" was 213 drops x 2 ms.
 
-Printed per case: replies, drops (states without a reply, as the pinger counts them, and as the
-learner's ~/status counts them from its publisher's sequence numbers), p50 / p99 / max round trip
+The pinger keeps its heap out of the collector while it times, and a state whose period it
+missed (the process stalled; 20-30 ms stalls were seen) is not sent late: sending the backlog
+at once overflowed the receivers' 5-deep queues, which this benchmark had counted as the
+nodes' drops. Such states are printed and left out of the counts.
+
+Printed per case: replies, drops (states sent without a reply, as the pinger counts them, and as
+the learner's ~/status counts them from its publisher's sequence numbers), p50 / p99 / max round trip
 [ms], and the ratios learner/echo of p50 and p99, against the echo alone and the loaded echo.
 Targets: no drops, learner p99 within 1.25 x the echo's p99. The machine is shared: compare
 numbers from the same run. ``--priority N`` runs the learner's stream thread (its ``stream_priority``), the echo's thread and the pinger (the robot
@@ -43,6 +48,7 @@ so and runs at normal priority).
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import math
 import os
@@ -149,18 +155,28 @@ def run_pinger(joints: list[str], states_file: str, seconds: float, result_file:
     n = int(seconds * rate)
     period_ns = round(1e9 / rate)
     sent = np.empty(n)
+    late = np.zeros(n, dtype=bool)
+    # no full collection of this process's heap in the timed loop (~ms each)
+    gc.freeze()
+    gc.disable()
     t0 = time.perf_counter() + 0.01
     for i in range(n):
         target = t0 + i / rate
         while (now := time.perf_counter()) < target:
             if target - now > 0.0003:
                 time.sleep(target - now - 0.0002)
+        sent[i] = time.time_ns() * 1e-9  # the clock of the replies' reception times
+        if now - target > 1.0 / rate:
+            # this process stalled past the state's period: a driver sends its current state,
+            # not a backlog (a burst of them would overflow the receiver's 5-deep queue)
+            late[i] = True
+            continue
         state = states[i % len(states)]
         msg.position = [float(i), *state[1:]] if not start_trial else state.tolist()
         msg.header.stamp.sec, msg.header.stamp.nanosec = divmod((i + 1) * period_ns,
                                                                 1_000_000_000)
-        sent[i] = time.time_ns() * 1e-9  # the clock of the replies' reception times
         pub.publish(msg)
+    gc.enable()
     time.sleep(0.2)
     arrivals = list(replies)
     counted = None
@@ -182,8 +198,8 @@ def run_pinger(joints: list[str], states_file: str, seconds: float, result_file:
         counted = next((s.dropped_states for s in reversed(statuses)
                         if "trial ended" in s.message), None)
     rclpy.try_shutdown()
-    Path(result_file).write_text(json.dumps({"sent": sent.tolist(), "replies": arrivals,
-                                             "learner_dropped": counted}))
+    Path(result_file).write_text(json.dumps({"sent": sent.tolist(), "late": late.tolist(),
+                                             "replies": arrivals, "learner_dropped": counted}))
 
 
 def run_load(bags: list[str], seconds: float) -> None:
@@ -240,21 +256,23 @@ MATCH_WINDOW = 500
 """How many states after the last matched one a reply may answer."""
 
 
-def round_trips(result: dict, matcher: "ReplyMatcher | None") -> tuple[np.ndarray, int]:
-    """Round trips [ms] and the number of states without a reply (``matcher`` None: the echo,
-    whose replies return the sequence number first)."""
+def round_trips(result: dict, matcher: "ReplyMatcher | None") -> tuple[np.ndarray, int, int]:
+    """Round trips [ms], the number of states sent without a reply, and the number the pinger
+    did not send (it was late for them); ``matcher`` None: the echo, whose replies return the
+    sequence number first."""
     sent = np.asarray(result["sent"])
+    late = np.asarray(result["late"], dtype=bool)
     arrival = np.array([t for t, _ in result["replies"]])
     if matcher is None:
         seq = np.array([int(v[0]) for _, v in result["replies"]], dtype=int)
     else:
         # a reply answers a state sent before it arrived
         latest = np.searchsorted(sent, arrival) - 1
-        seq = np.array([matcher.match(np.asarray(v, dtype=float), last)
+        seq = np.array([matcher.match(np.asarray(v, dtype=float), last, late)
                         for (_, v), last in zip(result["replies"], latest)], dtype=int)
     ok = (seq >= 0) & (seq < len(sent))
     rtt = (arrival[ok] - sent[seq[ok]]) * 1e3
-    return rtt, len(sent) - len(np.unique(seq[ok]))
+    return rtt, int((~late).sum()) - len(np.unique(seq[ok])), int(late.sum())
 
 
 class ReplyMatcher:
@@ -285,11 +303,14 @@ class ReplyMatcher:
         self.next, self.approximate = 0, 0
         self.previous: np.ndarray | None = None
 
-    def match(self, reply: np.ndarray, latest: int) -> int:
-        """The index of the state ``reply`` answers, at most ``latest`` (-1: none left)."""
+    def match(self, reply: np.ndarray, latest: int, unsent: np.ndarray) -> int:
+        """The index of the state ``reply`` answers, at most ``latest`` and not ``unsent``
+        (-1: none left)."""
         warm = self.policy.warm_start
         best = (math.inf, -1, None)
         for i in range(self.next, min(self.next + MATCH_WINDOW, latest + 1)):
+            if unsent[i]:
+                continue
             self.policy.resume(warm)
             velocity, _ = self.policy.velocity(self.states[i % len(self.states)], self.previous)
             command, _ = self.envelope.bound(velocity)
@@ -382,10 +403,13 @@ def measure(case: str, group, workdir: Path, seconds: float, rate: float, joints
         raise SystemExit(f"{case}: the pinger wrote no result:\n{pinger.log_text()}")
     result = json.loads(result_file.read_text())
     matcher = None if learner_params is None else ReplyMatcher(learner_params, joints, states)
-    rtt, drops = round_trips(result, matcher)
+    rtt, drops, late = round_trips(result, matcher)
     if matcher is not None and matcher.approximate:
         print(f"{case}: {matcher.approximate} of {len(rtt)} replies matched to the closest "
               "command (a lost reply changed the learner's warm start)", flush=True)
+    if late:
+        print(f"{case}: the pinger stalled past {late} states' periods and did not send them",
+              flush=True)
     return rtt, drops, result.get("learner_dropped")
 
 
