@@ -6,6 +6,7 @@ stopped by Ctrl-C exits :attr:`~ExitCode.DONE` after cleaning up.
 """
 from __future__ import annotations
 
+import gc
 import threading
 from typing import Callable, TypeVar
 
@@ -23,13 +24,21 @@ _N = TypeVar("_N", bound=Node)
 
 def start_node(name: str, make_node: Callable[[], _N]) -> _N | None:
     """``make_node()`` after ``rclpy.init``; None when it refuses its parameters (ValueError or
-    ParameterException: logged as "cannot start: ...", rclpy shut down)."""
+    ParameterException: logged as "cannot start: ...", rclpy shut down).
+
+    What start-up made (modules, the node, a sim model, a fitted model) lives as long as the
+    process, and is frozen out of the garbage collector's reach: a full collection at control
+    rate then takes ~0.01 ms instead of 28 ms (the learner) or 46 ms (the sim bridge). Frozen
+    objects are still freed when their last reference goes (a replaced model); only reference
+    cycles among them outlive it."""
     try:
-        return make_node()
+        node = make_node()
     except (ValueError, ParameterException) as exc:
         get_logger(name).error(f"cannot start: {exc}")
         rclpy.try_shutdown()
         return None
+    gc.freeze()
+    return node
 
 
 def spin(executor: Executor) -> None:

@@ -32,7 +32,6 @@ other services' threads and the worker keep normal priority).
 """
 from __future__ import annotations
 
-import gc
 import sys
 import time
 from array import array
@@ -254,9 +253,6 @@ class LearnerNode(Node):
 
 
 def _spin(node: LearnerNode) -> None:
-    # What start-up made (modules, the nodes, the model) lives as long as the process: out of
-    # the collector's reach, a full collection is ~0.01 ms instead of ~28 ms in the stream.
-    gc.freeze()
     services = MultiThreadedExecutor(num_threads=2)
     services.add_node(node)
     thread = spin_in_thread(services, "learner_services")
