@@ -76,7 +76,8 @@ REPLY_QUEUE = 2000
 
 def run_echo(priority: int) -> None:
     """The floor: copy each JointState's positions to a Float64MultiArray at once (its thread
-    under SCHED_FIFO ``priority`` when > 0, as the learner's stream is given)."""
+    under SCHED_FIFO ``priority`` when > 0, as the learner's stream is given; its start-up heap
+    out of the collector, as the learner's)."""
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rclpy.qos import qos_profile_sensor_data
@@ -94,6 +95,9 @@ def run_echo(priority: int) -> None:
         pub.publish(out)
 
     node.create_subscription(JointState, "/joint_states", on_state, qos_profile_sensor_data)
+    # as every node program of the project does (lff_common.ros.startup.start_node): a full
+    # collection of this heap took 5.5 ms, which the learner does not pay either
+    gc.freeze()
     from lff_common.realtime import set_thread_priority
 
     scheduling = set_thread_priority(priority)[1]
