@@ -32,8 +32,10 @@ import time
 from pathlib import Path
 
 import numpy as np
+from numba import njit
 
 from lff_learner.inprocess import learner_config
+from lff_learner.kernels import dmm_log_density_and_grad
 from lff_learner.model import LearnedModel
 from lff_learner.optimize import bfgs_maximize
 from lff_learner.policy import BFGS_METRIC_SCALE, DonutPolicy, DonutSearch
@@ -173,23 +175,25 @@ class Study:
         return self.column(label, search, x0, capped, note)
 
 
+@njit
+def density_and_grad(Z: np.ndarray, params: tuple) -> tuple[np.ndarray, np.ndarray]:
+    """P_DMM and its gradient at velocities Z (S, D), ``params`` those of log P_DMM."""
+    value, gradient = dmm_log_density_and_grad(Z, params)
+    f = np.exp(value)
+    return f, f.reshape(-1, 1) * gradient
+
+
 def density_bfgs(study: Study, label: str, x0: float) -> tuple[str, ...]:
     """BFGS on P_DMM itself rather than log P_DMM ([MRM13]'s objective), same start, metric,
     tolerance and cap."""
-    log_fun = study.dmm.log_density_and_grad
-
-    def density(Z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        value, gradient = log_fun(Z)
-        f = np.exp(value)
-        return f, f[:, None] * gradient
-
+    params = study.dmm.objective[1]
     z = np.array([[study.standardised(x0)]])
-    f, g = density(z)
-    found = bfgs_maximize(density, z, f, g, BFGS_METRIC_SCALE * study.spread,
+    f, g = density_and_grad(z, params)
+    found = bfgs_maximize(density_and_grad, params, z, f, g, BFGS_METRIC_SCALE * study.spread,
                           ftol=study.options.ftol, max_iter=study.options.max_iter)
     end = float(found.x[0, 0])
-    return study.describe(label, x0, end, float(log_fun(found.x)[0][0]), found.iterations,
-                          found.iterations >= study.options.max_iter)
+    return study.describe(label, x0, end, float(study.dmm.log_density_and_grad(found.x)[0][0]),
+                          found.iterations, found.iterations >= study.options.max_iter)
 
 
 def table_one(study: Study, learning_rates: tuple[float, ...]) -> list[tuple[str, ...]]:

@@ -9,10 +9,11 @@ work on.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import kernels
 from .conditional import LOG_2PI
 from .donut import GAMMA, LAMBDA_MAX, DonutFamily
 from lff_common import validation
@@ -65,6 +66,7 @@ class DonutMixture:
     precisions : (K, D, D) S~_k^-1
     family : the donuts of this D, gamma and lambda*
     r_a, r_b : radii at this query's eps
+    objective : (fun, params), log P_DMM in the form :mod:`lff_learner.optimize` maximises
     """
 
     log_weights: np.ndarray
@@ -73,6 +75,13 @@ class DonutMixture:
     family: DonutFamily
     r_a: float
     r_b: float
+    objective: tuple = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        params = (kernels.as_array(self.log_weights), kernels.as_array(self.means),
+                  kernels.as_array(self.precisions),
+                  *self.family.profile_constants(self.r_a, self.r_b))
+        object.__setattr__(self, "objective", (kernels.dmm_log_density_and_grad, params))
 
     @classmethod
     def from_components(cls, weights: object, means: object, covariances: object, eps: float,
@@ -96,17 +105,10 @@ class DonutMixture:
                    *family.radii(float(eps)))
 
     def log_density_and_grad(self, Z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """log P_DMM (S,) and its gradient (S, D) at S velocities ``Z`` (S, D)."""
-        diff = Z[:, None, :] - self.means                                  # (S, K, D)
-        scaled = (diff[:, :, None, :] @ self.precisions)[:, :, 0, :]       # S^-1 (v - mu)
-        value, slope = self.family.log_profile((diff * scaled).sum(-1), self.r_a, self.r_b)
-        log_parts = self.log_weights + value                              # (S, K)
-        top = log_parts.max(-1)
-        parts = np.exp(log_parts - top[:, None])
-        total = parts.sum(-1)
-        # d log P / dv = sum_k (share of component k) * h'(q_k) * 2 S_k^-1 (v - mu_k)
-        share_slope = (2.0 * slope) * parts / total[:, None]
-        return top + np.log(total), (share_slope[:, :, None] * scaled).sum(1)
+        """log P_DMM (S,) and its gradient (S, D) at S velocities ``Z`` (S, D)
+        (:func:`lff_learner.kernels.dmm_log_density_and_grad`)."""
+        fun, params = self.objective
+        return fun(kernels.as_array(Z), params)
 
     def log_density(self, Z: object) -> np.ndarray:
         """log P_DMM at velocities ``Z`` of shape (S, D): (S,)."""

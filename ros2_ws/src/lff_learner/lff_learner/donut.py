@@ -21,13 +21,12 @@ import math
 
 import numpy as np
 
+from . import kernels
 from .conditional import LOG_2PI
 from lff_common import validation
 
 GAMMA = 2.0
 LAMBDA_MAX = 3.0
-# 1 - t where the donut touches zero (eps = 1 at its centre): clamped so log and slope stay finite.
-_TINY = 1e-300
 
 
 class DonutFamily:
@@ -65,14 +64,18 @@ class DonutFamily:
 
         h(q) = log(g r_a^D) - r_a^2 q / 2 + log(1 - t)
         t    = c (r_b / r_a)^D exp(-(r_b^2 - r_a^2) q / 2)
-        """
-        d = self.n_dims
-        log_t = self._log_c + d * math.log(r_b / r_a) - 0.5 * (r_b * r_b - r_a * r_a) * q
-        one_minus_t = np.maximum(-np.expm1(log_t), _TINY)
-        value = math.log(self.gamma) + d * math.log(r_a) - 0.5 * r_a * r_a * q + np.log(one_minus_t)
-        slope = -0.5 * r_a * r_a + 0.5 * (r_b * r_b - r_a * r_a) * np.exp(log_t) / one_minus_t
-        return value, slope
 
+        (1 - t is clamped at 1e-300, where the donut touches zero, so both stay finite.)
+        """
+        q = np.asarray(q, dtype=float)
+        value, slope = kernels.log_profiles(kernels.as_array(q.reshape(-1)),
+                                            *self.profile_constants(r_a, r_b))
+        return value.reshape(q.shape), slope.reshape(q.shape)
+
+    def profile_constants(self, r_a: float, r_b: float) -> tuple[float, float, float, float]:
+        """What :meth:`log_profile` at radii (r_a, r_b) needs, in the form the compiled kernels
+        take (:func:`lff_learner.kernels.profile_constants`)."""
+        return kernels.profile_constants(self.n_dims, self._log_c, self.gamma, r_a, r_b)
 
     def sample(self, weights: np.ndarray, means: np.ndarray, cholesky: np.ndarray, r_a: float,
                r_b: float, rng: np.random.Generator) -> np.ndarray:
@@ -97,13 +100,12 @@ class DonutFamily:
         (D,) the draw
         """
         d = self.n_dims
-        log_scale = self._log_c + d * math.log(r_b / r_a)
-        spread = 0.5 * (r_b * r_b - r_a * r_a)
+        log_t0, spread, _, _ = self.profile_constants(r_a, r_b)
         while True:
             k = rng.choice(len(weights), p=weights)
             z = rng.standard_normal(d) / r_a
             q = float(z @ z)  # (x - mu)^T S^-1 (x - mu) for x = mu + L z
-            if rng.random() >= math.exp(log_scale - spread * q):
+            if rng.random() >= math.exp(log_t0 - spread * q):
                 return means[k] + cholesky[k] @ z
 
 

@@ -1,29 +1,32 @@
 """Batched local maximisers for smooth objectives: BFGS ([MRM13] Sect. V-B) and gradient ascent ([GB12]).
 
 Both run S starting points in lock-step on arrays of shape (S, D), so Multi-way search costs one
-vectorised evaluation per iteration rather than S Python loops; ``scipy.optimize.minimize`` spends
-about a millisecond of Python per call, too slow for a 500 Hz control loop.
+evaluation per iteration for all starts; ``scipy.optimize.minimize`` spends about a millisecond of
+Python per call, too slow for a 500 Hz control loop. The loops are compiled
+(:mod:`lff_learner.kernels`), and so must the objective be.
 
-The objective ``fun(X) -> (values (S,), gradients (S, D))`` is maximised. A start stops when the
-increase its next step promises, g^T H g / 2 for the step H g, is at most ``ftol`` (for BFGS this
-is the quasi-Newton decrement, an estimate of how far the objective is below its maximum). Unlike
-a gradient tolerance it is independent of the units of x, and it ends the search on a flat-topped
-peak, where the gradient shrinks only slowly but the value no longer changes.
+The objective ``fun(X, params) -> (values (S,), gradients (S, D))``, a numba-compiled function
+(``@numba.njit``) with ``params`` a tuple of its data, is maximised. The DMM's own objective,
+:func:`lff_learner.kernels.dmm_log_density_and_grad`, runs code compiled once and cached on disk;
+any other compiles on its first call in a process.
+
+A start stops when the increase its next step promises, g^T H g / 2 for the step H g, is at most
+``ftol`` (for BFGS this is the quasi-Newton decrement, an estimate of how far the objective is
+below its maximum). Unlike a gradient tolerance it is independent of the units of x, and it ends
+the search on a flat-topped peak, where the gradient shrinks only slowly but the value no longer
+changes.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import Any, Callable
 
 import numpy as np
 
-Objective = Callable[[np.ndarray], "tuple[np.ndarray, np.ndarray]"]
+from . import kernels
 
-# Armijo sufficient-increase constant and the backtracking budget of one line search.
-_ARMIJO = 1e-4
-_MAX_BACKTRACKS = 30
-# Skip the BFGS update unless s^T y > this * |y|^2 (the curvature condition with a margin).
-_CURVATURE_MARGIN = 1e-12
+# A numba-compiled fun(X (S, D), params) -> (values (S,), gradients (S, D)).
+Objective = Callable[[np.ndarray, Any], "tuple[np.ndarray, np.ndarray]"]
 
 
 @dataclass(frozen=True)
@@ -56,13 +59,22 @@ def promised_gain(gradient: np.ndarray, direction: np.ndarray) -> np.ndarray:
     return 0.5 * (gradient * direction).sum(1)
 
 
-def bfgs_maximize(fun: Objective, x: np.ndarray, value: np.ndarray, gradient: np.ndarray,
-                  inverse_hessian: np.ndarray, *, ftol: float, max_iter: int) -> Maxima:
-    """BFGS with a backtracking (Armijo) line search, from S starts at once.
+def _starts(x: np.ndarray, value: np.ndarray,
+            gradient: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Fresh C-contiguous float64 copies, which the compiled loops update in place."""
+    return (np.array(x, dtype=float, order="C"), np.array(value, dtype=float, order="C"),
+            np.array(gradient, dtype=float, order="C"))
+
+
+def bfgs_maximize(fun: Objective, params: Any, x: np.ndarray, value: np.ndarray,
+                  gradient: np.ndarray, inverse_hessian: np.ndarray, *, ftol: float,
+                  max_iter: int) -> Maxima:
+    """BFGS with a backtracking (Armijo) line search, from S starts at once
+    (:func:`lff_learner.kernels.bfgs`).
 
     Parameters
     ----------
-    fun : objective to maximise
+    fun, params : the compiled objective to maximise and its data (module notes)
     x, value, gradient : (S, D), (S,), (S, D) the starts and ``fun`` there
     inverse_hessian : (D, D) or (S, D, D) symmetric positive definite first guess of the inverse
         of minus the Hessian (the metric of the first step)
@@ -74,68 +86,36 @@ def bfgs_maximize(fun: Objective, x: np.ndarray, value: np.ndarray, gradient: np
     keeps every approximation positive definite, so every direction is an ascent direction. A
     start whose line search finds no increase stops where it is.
     """
-    n_starts, d = x.shape
-    H = np.empty((n_starts, d, d))
+    x, value, gradient = _starts(x, value, gradient)
+    H = np.empty(x.shape + x.shape[1:])
     H[...] = inverse_hessian
-    active = np.ones(n_starts, dtype=bool)
-    iterations = 0
-    while iterations < max_iter:
-        direction = (H @ gradient[:, :, None])[:, :, 0]
-        slope = (gradient * direction).sum(1)
-        active &= slope > 2.0 * ftol
-        if not active.any():
-            break
-        iterations += 1
-        # Stopped starts take a zero step: they re-evaluate where they are and pass the test.
-        step = active.astype(float)
-        for _ in range(_MAX_BACKTRACKS):
-            trial = x + step[:, None] * direction
-            trial_value, trial_gradient = fun(trial)
-            accept = trial_value >= value + _ARMIJO * step * slope
-            if accept.all():
-                break
-            step = np.where(accept, step, 0.5 * step)
-        else:
-            # No increase found along the direction: those starts stay where they are.
-            trial = np.where(accept[:, None], trial, x)
-            trial_value = np.where(accept, trial_value, value)
-            trial_gradient = np.where(accept[:, None], trial_gradient, gradient)
-            active &= accept
-        s = trial - x
-        y = gradient - trial_gradient         # gradient change of the minimised -fun
-        sy = (s * y).sum(1)
-        update = sy > _CURVATURE_MARGIN * (y * y).sum(1)
-        inv_sy = 1.0 / np.where(update, sy, 1.0)
-        Hy = (H @ y[:, :, None])[:, :, 0]
-        # H+ = H + (sy + y'Hy)/sy^2 s s' - (Hy s' + s y'H)/sy, written as s w' + w s'.
-        w = (0.5 * (sy + (y * Hy).sum(1)) * inv_sy)[:, None] * s - Hy
-        sw = s[:, :, None] * (w * inv_sy[:, None])[:, None, :]
-        H = np.where(update[:, None, None], H + sw + np.swapaxes(sw, 1, 2), H)
-        x, value, gradient = trial, trial_value, trial_gradient
-    return Maxima(x, value, gradient, iterations, H)
+    if fun is kernels.dmm_log_density_and_grad:
+        iterations = kernels.dmm_bfgs(params, x, value, gradient, H, ftol, max_iter)
+    else:
+        iterations = kernels.bfgs(fun, params, x, value, gradient, H, ftol, max_iter)
+    return Maxima(x, value, gradient, int(iterations), H)
 
 
-def gradient_ascent(fun: Objective, x: np.ndarray, value: np.ndarray, gradient: np.ndarray,
-                    metric: np.ndarray, *, step: float, ftol: float, max_iter: int) -> Maxima:
-    """Fixed-step gradient ascent x <- x + step * metric @ grad, from S starts at once ([GB12]).
+def gradient_ascent(fun: Objective, params: Any, x: np.ndarray, value: np.ndarray,
+                    gradient: np.ndarray, metric: np.ndarray, *, step: float, ftol: float,
+                    max_iter: int) -> Maxima:
+    """Fixed-step gradient ascent x <- x + step * metric @ grad, from S starts at once ([GB12],
+    :func:`lff_learner.kernels.gradient_ascent`).
 
     Parameters
     ----------
-    fun : objective to maximise
+    fun, params : the compiled objective to maximise and its data (module notes)
     x, value, gradient : (S, D), (S,), (S, D) the starts and ``fun`` there
     metric : (D, D) symmetric positive definite preconditioner (the scale of one step)
     step : step size; ftol : stopping tolerance; max_iter : iteration cap
     """
-    active = np.ones(len(x), dtype=bool)
-    iterations = 0
-    while iterations < max_iter:
-        direction = step * (gradient @ metric)
-        active &= promised_gain(gradient, direction) > ftol
-        if not active.any():
-            break
-        iterations += 1
-        trial_value, trial_gradient = fun(x + direction)
-        x = np.where(active[:, None], x + direction, x)
-        value = np.where(active, trial_value, value)
-        gradient = np.where(active[:, None], trial_gradient, gradient)
-    return Maxima(x, value, gradient, iterations, np.broadcast_to(metric, x.shape + x.shape[1:]))
+    x, value, gradient = _starts(x, value, gradient)
+    metric = kernels.as_array(metric)
+    if fun is kernels.dmm_log_density_and_grad:
+        iterations = kernels.dmm_gradient_ascent(params, x, value, gradient, metric, step, ftol,
+                                                 max_iter)
+    else:
+        iterations = kernels.gradient_ascent(fun, params, x, value, gradient, metric, step, ftol,
+                                             max_iter)
+    return Maxima(x, value, gradient, int(iterations),
+                  np.broadcast_to(metric, x.shape + x.shape[1:]))

@@ -400,14 +400,13 @@ class DonutPolicy:
             starts, value, gradient = self._start_check(dmm, starts, value, gradient, fresh,
                                                         metric, query.spread, query.r_a,
                                                         query.r_b)
-        fun = dmm.log_density_and_grad
         if options.optimizer == "bfgs":
             metrics = np.empty(starts.shape + starts.shape[1:])
             metrics[...] = metric
             metrics[0] = warm_metric
-            return starts, bfgs_maximize(fun, starts, value, gradient, metrics,
+            return starts, bfgs_maximize(*dmm.objective, starts, value, gradient, metrics,
                                          ftol=options.ftol, max_iter=options.max_iter)
-        return starts, gradient_ascent(fun, starts, value, gradient, metric,
+        return starts, gradient_ascent(*dmm.objective, starts, value, gradient, metric,
                                        step=options.learning_rate, ftol=options.ftol,
                                        max_iter=options.max_iter)
 

@@ -51,6 +51,7 @@ from lff_common.ros.startup import run_node, spin_in_thread
 from lff_common.realtime import set_thread_priority
 from lff_common.ros.stream_loop import StreamLoop
 from lff_common.worker import Worker
+from lff_learner import kernels
 from lff_learner.config import LEARNER
 from lff_learner.server import Answer, ModelServer, ModelSummary
 from lff_learner.stream import StreamSummary
@@ -72,6 +73,8 @@ class LearnerNode(Node):
         # would hold the interpreter's lock against the stream (measured: commands seconds late).
         self.worker = Worker()
         self.server = ModelServer(config, self.get_logger(), self.worker.run)
+        # The first call of a compiled kernel loads it (0.5 s): not on a trial's first state.
+        kernels.warm_up()
         self._last_skip_log = -float("inf")
         self._command = Float64MultiArray()
         self._status_pub = self.create_publisher(ModelStatus, "~/status",

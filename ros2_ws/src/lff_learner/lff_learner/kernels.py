@@ -1,0 +1,261 @@
+"""Compiled kernels of the DMM search: the donut's log profile, the donut mixture's log-density
+and gradient, batched BFGS and gradient ascent (numba, cached on disk).
+
+Why compiled: a warm-started query of the DMM policy evaluates the mixture a few times and runs
+a few optimiser iterations on arrays of 1-7 numbers. In numpy each of those small operations
+costs a microsecond of dispatch, about 30 us an evaluation and as much again an iteration, so a
+query that needs 10 iterations took 0.5 ms at D = 7; compiled, the same arithmetic takes a few
+microseconds and the answers agree to rounding.
+
+Everything compiled lives in this one file on purpose: numba's on-disk cache is invalidated by
+changes to the file a cached function is defined in, not by changes to the functions it calls
+from other files.
+
+Layout of the arrays: X (S, D) points, values (S,), gradients (S, D), metrics (S, D, D), all
+float64, C-contiguous and writeable (:func:`as_array`; the callers in :mod:`lff_learner.optimize`
+and :mod:`lff_learner.dmm` make them so: another layout or a read-only array would compile
+another specialisation at run time).
+
+The first call of each kernel in a process loads it from the cache (tenths of a second) or, on a
+fresh install or after this file changed, compiles it (seconds): a control loop calls
+:func:`warm_up` before it starts.
+
+``params`` of the DMM objective: (log_weights (K,), means (K, D), precisions (K, D, D),
+log_t0, spread, h0, half_a2), the last four from :func:`profile_constants`.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+# 1 - t where the donut touches zero (eps = 1 at its centre): clamped so log and slope stay finite.
+TINY = 1e-300
+# Armijo sufficient-increase constant and the backtracking budget of one line search.
+_ARMIJO = 1e-4
+_MAX_BACKTRACKS = 30
+# Skip the BFGS update unless s^T y > this * |y|^2 (the curvature condition with a margin).
+_CURVATURE_MARGIN = 1e-12
+
+
+def as_array(values: object) -> np.ndarray:
+    """``values`` as a float64, C-contiguous, writeable array (itself when it is one)."""
+    return np.require(values, dtype=np.float64, requirements=("C", "W"))
+
+
+def profile_constants(n_dims: int, log_c: float, gamma: float, r_a: float,
+                      r_b: float) -> tuple[float, float, float, float]:
+    """(log_t0, spread, h0, half_a2) of the donut log profile at radii (r_a, r_b):
+    log t = log_t0 - spread q, h(q) = h0 - half_a2 q + log(1 - t) (:func:`log_profile`)."""
+    return (log_c + n_dims * math.log(r_b / r_a), 0.5 * (r_b * r_b - r_a * r_a),
+            math.log(gamma) + n_dims * math.log(r_a), 0.5 * r_a * r_a)
+
+
+@njit(cache=True)
+def log_profile(q: float, log_t0: float, spread: float, h0: float,
+                half_a2: float) -> tuple[float, float]:
+    """h(q) and dh/dq of one squared Mahalanobis radius q (:meth:`DonutFamily.log_profile`)."""
+    log_t = log_t0 - spread * q
+    one_minus_t = max(-math.expm1(log_t), TINY)
+    return (h0 - half_a2 * q + math.log(one_minus_t),
+            -half_a2 + spread * math.exp(log_t) / one_minus_t)
+
+
+@njit(cache=True)
+def log_profiles(q: np.ndarray, log_t0: float, spread: float, h0: float,
+                 half_a2: float) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`log_profile` of every element of a 1-D array ``q``: values and slopes (n,)."""
+    value = np.empty(q.size)
+    slope = np.empty(q.size)
+    for i in range(q.size):
+        value[i], slope[i] = log_profile(q[i], log_t0, spread, h0, half_a2)
+    return value, slope
+
+
+@njit(cache=True)
+def dmm_log_density_and_grad(Z: np.ndarray, params: tuple) -> tuple[np.ndarray, np.ndarray]:
+    """log P_DMM (S,) and its gradient (S, D) at velocities Z (S, D) (math.md §4):
+    d log P / dv = sum_k (share of component k) h'(q_k) 2 S_k^-1 (v - mu_k)."""
+    log_weights, means, precisions, log_t0, spread, h0, half_a2 = params
+    n_points, d = Z.shape
+    n_components = means.shape[0]
+    value = np.empty(n_points)
+    gradient = np.zeros((n_points, d))
+    diff = np.empty(d)
+    scaled = np.empty((n_components, d))            # S_k^-1 (v - mu_k)
+    parts = np.empty(n_components)
+    slopes = np.empty(n_components)
+    for s in range(n_points):
+        for k in range(n_components):
+            for i in range(d):
+                diff[i] = Z[s, i] - means[k, i]
+            q = 0.0
+            for j in range(d):
+                acc = 0.0
+                for i in range(d):
+                    acc += diff[i] * precisions[k, i, j]
+                scaled[k, j] = acc
+                q += diff[j] * acc
+            h, slopes[k] = log_profile(q, log_t0, spread, h0, half_a2)
+            parts[k] = log_weights[k] + h
+        top = parts.max()
+        total = 0.0
+        for k in range(n_components):
+            parts[k] = math.exp(parts[k] - top)
+            total += parts[k]
+        value[s] = top + math.log(total)
+        for k in range(n_components):
+            share_slope = 2.0 * slopes[k] * parts[k] / total
+            for j in range(d):
+                gradient[s, j] += share_slope * scaled[k, j]
+    return value, gradient
+
+
+@njit(inline="always")
+def bfgs(fun, params, x, value, gradient, H, ftol, max_iter):  # noqa: ANN001, ANN201
+    """BFGS with a backtracking (Armijo) line search from S starts in lock-step, maximising
+    ``fun(X, params) -> (values (S,), gradients (S, D))``; ``x``, ``value``, ``gradient`` and
+    the metrics ``H`` (S, D, D) are updated in place. Returns the iterations run.
+
+    A start stops once the increase its next step promises, g^T H g / 2, is at most ``ftol``;
+    one whose line search finds no increase stops where it is. The update is skipped where the
+    curvature condition s^T y > 0 fails, which keeps every H positive definite, so every
+    direction is an ascent direction. (Inlined into its callers, so that they can be cached.)
+    """
+    n_starts, d = x.shape
+    active = np.ones(n_starts, dtype=np.bool_)
+    direction = np.empty((n_starts, d))
+    slope = np.empty(n_starts)
+    step = np.empty(n_starts)
+    trial = np.empty((n_starts, d))
+    accept = np.zeros(n_starts, dtype=np.bool_)
+    s_vec = np.empty(d)
+    y_vec = np.empty(d)
+    h_y = np.empty(d)
+    iterations = 0
+    while iterations < max_iter:
+        any_active = False
+        for s in range(n_starts):
+            total = 0.0
+            for i in range(d):
+                acc = 0.0
+                for j in range(d):
+                    acc += H[s, i, j] * gradient[s, j]
+                direction[s, i] = acc
+                total += gradient[s, i] * acc
+            slope[s] = total
+            active[s] = active[s] and total > 2.0 * ftol
+            any_active = any_active or active[s]
+            # Stopped starts take a zero step: they re-evaluate where they are and pass the test.
+            step[s] = 1.0 if active[s] else 0.0
+        if not any_active:
+            break
+        iterations += 1
+        found = False
+        for _ in range(_MAX_BACKTRACKS):
+            for s in range(n_starts):
+                for i in range(d):
+                    trial[s, i] = x[s, i] + step[s] * direction[s, i]
+            trial_value, trial_gradient = fun(trial, params)
+            found = True
+            for s in range(n_starts):
+                accept[s] = trial_value[s] >= value[s] + _ARMIJO * step[s] * slope[s]
+                if not accept[s]:
+                    found = False
+                    step[s] *= 0.5
+            if found:
+                break
+        for s in range(n_starts):
+            if not found and not accept[s]:
+                # No increase found along the direction: the start stays where it is.
+                active[s] = False
+                continue
+            sy = 0.0
+            yy = 0.0
+            for i in range(d):
+                s_vec[i] = trial[s, i] - x[s, i]
+                y_vec[i] = gradient[s, i] - trial_gradient[s, i]   # of the minimised -fun
+                sy += s_vec[i] * y_vec[i]
+                yy += y_vec[i] * y_vec[i]
+            if sy > _CURVATURE_MARGIN * yy:
+                y_h_y = 0.0
+                for i in range(d):
+                    acc = 0.0
+                    for j in range(d):
+                        acc += H[s, i, j] * y_vec[j]
+                    h_y[i] = acc
+                    y_h_y += y_vec[i] * acc
+                # H+ = H + (sy + y'Hy)/sy^2 s s' - (Hy s' + s y'H)/sy, written as s w' + w s'.
+                c = 0.5 * (sy + y_h_y) / sy
+                for i in range(d):
+                    w_i = (c * s_vec[i] - h_y[i]) / sy
+                    for j in range(d):
+                        H[s, i, j] += s_vec[i] * ((c * s_vec[j] - h_y[j]) / sy) + w_i * s_vec[j]
+            for i in range(d):
+                x[s, i] = trial[s, i]
+                gradient[s, i] = trial_gradient[s, i]
+            value[s] = trial_value[s]
+    return iterations
+
+
+@njit(inline="always")
+def gradient_ascent(fun, params, x, value, gradient, metric, step, ftol, max_iter):  # noqa
+    """Fixed-step gradient ascent x <- x + step * metric @ g from S starts in lock-step
+    ([GB12]), ``metric`` (D, D); updates ``x``, ``value``, ``gradient`` in place and returns
+    the iterations run. A start stops once g^T (step metric) g / 2 is at most ``ftol``."""
+    n_starts, d = x.shape
+    active = np.ones(n_starts, dtype=np.bool_)
+    direction = np.empty((n_starts, d))
+    iterations = 0
+    while iterations < max_iter:
+        any_active = False
+        for s in range(n_starts):
+            gain = 0.0
+            for i in range(d):
+                acc = 0.0
+                for j in range(d):
+                    acc += gradient[s, j] * metric[j, i]
+                direction[s, i] = step * acc
+                gain += gradient[s, i] * direction[s, i]
+            active[s] = active[s] and 0.5 * gain > ftol
+            any_active = any_active or active[s]
+        if not any_active:
+            break
+        iterations += 1
+        trial = x + direction
+        trial_value, trial_gradient = fun(trial, params)
+        for s in range(n_starts):
+            if active[s]:
+                for i in range(d):
+                    x[s, i] = trial[s, i]
+                    gradient[s, i] = trial_gradient[s, i]
+                value[s] = trial_value[s]
+    return iterations
+
+
+@njit(cache=True)
+def dmm_bfgs(params, x, value, gradient, H, ftol, max_iter):  # noqa: ANN001, ANN201
+    """:func:`bfgs` on :func:`dmm_log_density_and_grad` (compiled once, cached)."""
+    return bfgs(dmm_log_density_and_grad, params, x, value, gradient, H, ftol, max_iter)
+
+
+@njit(cache=True)
+def dmm_gradient_ascent(params, x, value, gradient, metric, step, ftol,  # noqa: ANN001, ANN201
+                        max_iter):
+    """:func:`gradient_ascent` on :func:`dmm_log_density_and_grad` (compiled once, cached)."""
+    return gradient_ascent(dmm_log_density_and_grad, params, x, value, gradient, metric, step,
+                           ftol, max_iter)
+
+
+def warm_up() -> None:
+    """Load (or compile) every cached kernel now, on a one-component DMM of D = 1, so that the
+    first query of a control loop does not pay for it."""
+    params = (np.zeros(1), np.zeros((1, 1)), np.ones((1, 1, 1)),
+              *profile_constants(1, math.log(0.5), 2.0, 1.0, 0.5))
+    x = np.ones((1, 1))
+    value, gradient = dmm_log_density_and_grad(x, params)
+    dmm_bfgs(params, x.copy(), value.copy(), gradient.copy(), np.ones((1, 1, 1)), 1e-4, 5)
+    dmm_gradient_ascent(params, x.copy(), value.copy(), gradient.copy(), np.ones((1, 1)), 0.1,
+                        1e-4, 5)
+    log_profiles(np.ones(1), *params[3:])
