@@ -119,10 +119,9 @@ class Study:
         self.scale = float(self.field.velocity_scale[0])
         search = self.search([[0.0]], **PLAIN)
         self.dmm = search.dmm
-        rho = np.exp(self.field.query(self.state)[0])
-        self.spread = self.field.mean_covariance(rho)
+        self.spread = self.field.query(self.state).spread
         self.sd = float(np.sqrt(self.spread[0, 0]))
-        centres = self.field.query(self.state)[2][:, 0]
+        centres = self.field.query(self.state).means[:, 0]
         z = np.arange(centres.min() - GRID_REACH * self.sd, centres.max() + GRID_REACH * self.sd,
                       GRID_STEP)
         value = self.dmm.log_density_and_grad(z[:, None])[0]
@@ -222,7 +221,7 @@ def table_two(study: Study) -> list[tuple[str, ...]]:
     starts = []
     if len(land.minima):
         starts.append(("dip", land.minima[np.argmin(abs(land.minima - land.maxima[land.best]))]))
-    mean = study.field.query(study.state)[3][0]
+    mean = study.field.query(study.state).mean[0]
     starts.append(("E~", mean))
     if local:
         side = np.sign(land.maxima[local[0]] - land.maxima[land.best])
@@ -244,7 +243,7 @@ def table_three(study: Study) -> list[tuple[str, ...]]:
     if len(land.minima):
         dip = land.minima[np.argmin(abs(land.minima - land.maxima[land.best]))]
         columns.append(study.run("BFGS [dip]", study.physical(dip), **PLAIN))
-    mean = study.physical(study.field.query(study.state)[3][0])
+    mean = study.physical(study.field.query(study.state).mean[0])
     columns.append(study.run("BFGS [E~]", mean, **PLAIN))
     centres = [study.physical(c) for c in study.centres]
     for k, x0 in enumerate(centres, 1):
@@ -285,7 +284,7 @@ def plot(study: Study, path: Path) -> None:
     centres = [study.physical(c) for c in study.centres]
     ax.plot(centres, np.full(len(centres), peak.min() * 0.05), "^", color="tab:blue", ms=8,
             label="component centres (MW starts)")
-    mean = study.physical(study.field.query(study.state)[3][0])
+    mean = study.physical(study.field.query(study.state).mean[0])
     starts = [("E~", mean)] + [(f"MW {k}", c) for k, c in enumerate(centres, 1)]
     if len(land.minima):
         starts.insert(0, ("dip", study.physical(land.minima[0])))

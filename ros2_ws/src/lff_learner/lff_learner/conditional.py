@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import kernels
 from lff_common import validation
 
 LOG_2PI = float(np.log(2.0 * np.pi))
@@ -46,30 +47,25 @@ class ConditionalMixture:
 
 def mixture_moments(weights: np.ndarray, means: np.ndarray,
                     covariances: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Mean and covariance of a Gaussian mixture (works batched over leading axes).
+    """Mean and covariance of Gaussian mixtures that share their covariances (batched over
+    leading axes; :func:`lff_learner.kernels.mixture_moments`).
 
     Parameters
     ----------
     weights : (..., K) component weights summing to 1
     means : (..., K, b)
-    covariances : (K, b, b) or (..., K, b, b)
+    covariances : (K, b, b)
 
     Returns
     -------
     mean : (..., b) sum_k w_k mu_k
     covariance : (..., b, b) sum_k w_k (mu_k mu_k^T + S_k) - mean mean^T, symmetric
     """
-    mean = (weights[..., None, :] @ means)[..., 0, :]
-    centred = means - mean[..., None, :]
-    # The centred form avoids the cancellation of sum w mu mu^T - E E^T.
-    spread = np.swapaxes(centred, -1, -2) @ (weights[..., :, None] * centred)
-    if covariances.ndim == 3:
-        n_components, b = covariances.shape[:2]
-        within = (weights @ covariances.reshape(n_components, b * b)).reshape(
-            weights.shape[:-1] + (b, b))
-    else:
-        within = (weights[..., :, None, None] * covariances).sum(-3)
-    return mean, spread + within
+    lead, (n_components, b) = means.shape[:-2], means.shape[-2:]
+    mean, covariance, _ = kernels.mixture_moments(
+        kernels.as_array(np.reshape(weights, (-1, n_components))),
+        kernels.as_array(np.reshape(means, (-1, n_components, b))), kernels.as_array(covariances))
+    return mean.reshape(lead + (b,)), covariance.reshape(lead + (b, b))
 
 
 class GaussianConditioner:
@@ -113,34 +109,32 @@ class GaussianConditioner:
         # Input marginals in precision-Cholesky form: y_k = (x - mu_k,x) U_k, U_k = L_k^-T.
         u_xx = np.swapaxes(np.linalg.inv(l_xx), 1, 2)
         mu_x, mu_y = means[:, in_dims], means[:, out_dims]
-        self._log_prior = (np.log(weights) - 0.5 * a * LOG_2PI
-                           + np.log(np.diagonal(u_xx, axis1=1, axis2=2)).sum(1))
+        self._log_prior = kernels.as_array(np.log(weights) - 0.5 * a * LOG_2PI
+                                           + np.log(np.diagonal(u_xx, axis1=1, axis2=2)).sum(1))
         # One stacked matrix gives, for an input x, both the whitened inputs and the regressions:
         # x @ stack = [x U_1, ..., x U_K, A_1 x, ..., A_K x] (flattened).
-        self._stack = np.concatenate([u_xx.transpose(1, 0, 2).reshape(a, n_components * a),
-                                      regression.transpose(2, 0, 1).reshape(a, n_components * b)],
-                                     axis=1)
-        self._offset = np.concatenate([np.einsum("kd,kde->ke", mu_x, u_xx).reshape(-1),
-                                       (np.einsum("kbd,kd->kb", regression, mu_x)
-                                        - mu_y).reshape(-1)])
+        self._stack = kernels.as_array(np.concatenate(
+            [u_xx.transpose(1, 0, 2).reshape(a, n_components * a),
+             regression.transpose(2, 0, 1).reshape(a, n_components * b)], axis=1))
+        self._offset = kernels.as_array(np.concatenate(
+            [np.einsum("kd,kde->ke", mu_x, u_xx).reshape(-1),
+             (np.einsum("kbd,kd->kb", regression, mu_x) - mu_y).reshape(-1)]))
         self.in_dims, self.out_dims = in_dims, out_dims
-        self._split = n_components * a
-        self._shape_x, self._shape_y = (n_components, a), (n_components, b)
+        self._n_components, self._n_out = n_components, b
 
     @property
     def n_in(self) -> int:
         return len(self.in_dims)
 
     def log_weights_and_means(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """log rho~ (..., K) and mu~ (..., K, b) for validated inputs x of shape (..., a)."""
-        z = x @ self._stack - self._offset
-        lead = z.shape[:-1]
-        white = z[..., :self._split].reshape(lead + self._shape_x)
-        means = z[..., self._split:].reshape(lead + self._shape_y)
-        log_rho = self._log_prior - 0.5 * (white * white).sum(-1)
-        log_rho -= log_rho.max(-1, keepdims=True)
-        log_rho -= np.log(np.exp(log_rho).sum(-1, keepdims=True))
-        return log_rho, means
+        """log rho~ (..., K) and mu~ (..., K, b) for validated inputs x of shape (..., a)
+        (:func:`lff_learner.kernels.conditional_log_weights_and_means`)."""
+        lead = x.shape[:-1]
+        log_rho, means = kernels.conditional_log_weights_and_means(
+            kernels.as_array(np.reshape(x, (-1, self.n_in))), self._stack, self._offset,
+            self._log_prior, self._n_out)
+        return (log_rho.reshape(lead + (self._n_components,)),
+                means.reshape(lead + (self._n_components, self._n_out)))
 
     def __call__(self, x: object) -> ConditionalMixture:
         """The conditional mixture at input ``x`` of shape (a,) or (M, a)."""

@@ -31,8 +31,7 @@ def exploration(variance: np.ndarray, norm: str = "max_eig") -> float:
         ``"trace"``
     """
     if norm == "max_eig":
-        # A 1 x 1 matrix is its own eigenvalue; eigvalsh would cost more than the whole query.
-        size = float(variance[0, 0] if len(variance) == 1 else np.linalg.eigvalsh(variance)[-1])
+        size = float(kernels.largest_eigenvalue(kernels.as_array(variance)))
     elif norm == "frobenius":
         size = float(np.sqrt((variance * variance).sum()))
     elif norm == "trace":

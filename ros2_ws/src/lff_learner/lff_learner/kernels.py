@@ -1,11 +1,14 @@
-"""Compiled kernels of the DMM search: the donut's log profile, the donut mixture's log-density
-and gradient, batched BFGS and gradient ascent (numba, cached on disk).
+"""Compiled kernels of a velocity query: Gaussian conditioning and mixture moments (GMR), the
+largest eigenvalue behind eps, the donut's log profile, the donut mixture's log-density and
+gradient, batched BFGS and gradient ascent (numba, cached on disk).
 
-Why compiled: a warm-started query of the DMM policy evaluates the mixture a few times and runs
-a few optimiser iterations on arrays of 1-7 numbers. In numpy each of those small operations
-costs a microsecond of dispatch, about 30 us an evaluation and as much again an iteration, so a
-query that needs 10 iterations took 0.5 ms at D = 7; compiled, the same arithmetic takes a few
-microseconds and the answers agree to rounding.
+Why compiled: a warm-started query of the DMM policy conditions the mixture, evaluates the DMM
+a few times and runs a few optimiser iterations, on arrays of 1-7 numbers. In numpy each of
+those small operations costs a microsecond of dispatch, about 30 us an evaluation and as much
+again an iteration, so a query that needs 10 iterations took 0.5 ms at D = 7; compiled, the same
+arithmetic takes a few microseconds and the answers agree to rounding. At control rate the
+difference is larger still: run once every 2 ms, with the caches cold, the numpy path cost about
+three times its tight-loop time on the 2-core machine this was measured on.
 
 Everything compiled lives in this one file on purpose: numba's on-disk cache is invalidated by
 changes to the file a cached function is defined in, not by changes to the functions it calls
@@ -37,6 +40,85 @@ _ARMIJO = 1e-4
 _MAX_BACKTRACKS = 30
 # Skip the BFGS update unless s^T y > this * |y|^2 (the curvature condition with a margin).
 _CURVATURE_MARGIN = 1e-12
+
+
+@njit(cache=True)
+def conditional_log_weights_and_means(X: np.ndarray, stack: np.ndarray, offset: np.ndarray,
+                                      log_prior: np.ndarray,
+                                      n_out: int) -> tuple[np.ndarray, np.ndarray]:
+    """log rho~ (M, K) and mu~ (M, K, b) at inputs X (M, a) of a Gaussian conditioner
+    (:class:`lff_learner.conditional.GaussianConditioner`: X @ stack - offset gives every
+    component's whitened input, then its regression)."""
+    n_inputs, a = X.shape
+    n_components = log_prior.size
+    split = n_components * a
+    log_rho = np.empty((n_inputs, n_components))
+    means = np.empty((n_inputs, n_components, n_out))
+    z = np.empty(stack.shape[1])
+    for m in range(n_inputs):
+        for c in range(z.size):
+            acc = 0.0
+            for i in range(a):
+                acc += X[m, i] * stack[i, c]
+            z[c] = acc - offset[c]
+        top = -np.inf
+        for k in range(n_components):
+            q = 0.0
+            for i in range(a):
+                q += z[k * a + i] * z[k * a + i]
+            log_rho[m, k] = log_prior[k] - 0.5 * q
+            top = max(top, log_rho[m, k])
+            for j in range(n_out):
+                means[m, k, j] = z[split + k * n_out + j]
+        total = 0.0
+        for k in range(n_components):
+            log_rho[m, k] -= top
+            total += math.exp(log_rho[m, k])
+        log_total = math.log(total)
+        for k in range(n_components):
+            log_rho[m, k] -= log_total
+    return log_rho, means
+
+
+@njit(cache=True)
+def mixture_moments(weights: np.ndarray, means: np.ndarray,
+                    covariances: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Mean (M, b), covariance (M, b, b) and within-component part sum_k w_k S_k (M, b, b) of
+    M Gaussian mixtures: weights (M, K) summing to 1, means (M, K, b), covariances (K, b, b)
+    shared. The covariance is computed centred, sum_k w_k (mu_k - E)(mu_k - E)^T + within,
+    which avoids the cancellation of sum w mu mu^T - E E^T."""
+    n_inputs, n_components, b = means.shape
+    mean = np.zeros((n_inputs, b))
+    covariance = np.empty((n_inputs, b, b))
+    within = np.zeros((n_inputs, b, b))
+    centred = np.empty(b)
+    for m in range(n_inputs):
+        for k in range(n_components):
+            w = weights[m, k]
+            for i in range(b):
+                mean[m, i] += w * means[m, k, i]
+                for j in range(b):
+                    within[m, i, j] += w * covariances[k, i, j]
+        covariance[m] = within[m]
+        for k in range(n_components):
+            w = weights[m, k]
+            for i in range(b):
+                centred[i] = means[m, k, i] - mean[m, i]
+            for i in range(b):
+                for j in range(i, b):
+                    term = w * centred[i] * centred[j]
+                    covariance[m, i, j] += term
+                    if j != i:
+                        covariance[m, j, i] += term
+    return mean, covariance, within
+
+
+@njit(cache=True)
+def largest_eigenvalue(matrix: np.ndarray) -> float:
+    """The largest eigenvalue of a symmetric (D, D) matrix."""
+    if matrix.shape[0] == 1:
+        return matrix[0, 0]
+    return np.linalg.eigvalsh(matrix)[-1]
 
 
 def as_array(values: object) -> np.ndarray:
@@ -259,3 +341,7 @@ def warm_up() -> None:
     dmm_gradient_ascent(params, x.copy(), value.copy(), gradient.copy(), np.ones((1, 1)), 0.1,
                         1e-4, 5)
     log_profiles(np.ones(1), *params[3:])
+    log_rho, means = conditional_log_weights_and_means(np.zeros((1, 1)), np.ones((1, 2)),
+                                                       np.zeros(2), np.zeros(1), 1)
+    mixture_moments(np.exp(log_rho), means, np.ones((1, 1, 1)))
+    largest_eigenvalue(np.eye(2))

@@ -40,10 +40,11 @@ max(lambda(eps), 1) standard deviations; all are ascended and the best kept.
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, fields
-from typing import Any, Mapping, Protocol, Sequence
+from typing import Any, Mapping, NamedTuple, Protocol, Sequence
 
 import numpy as np
 
+from . import kernels
 from .conditional import mixture_moments
 from .dmm import EXPLORATION_NORMS, DonutMixture, component_log_norms, exploration
 from .donut import GAMMA, LAMBDA_MAX, DonutFamily, donut_width
@@ -198,6 +199,26 @@ class _Query:
     metric: np.ndarray
 
 
+class FieldQuery(NamedTuple):
+    """The state-velocity GMM conditioned on one state (standardised velocity units).
+
+    Attributes
+    ----------
+    log_rho, rho : (K,) log rho~ and rho~
+    means : (K, D) mu~
+    mean : (D,) E~ ([GB12] Eq. 4)
+    variance : (D, D) V~
+    spread : (D, D) sum_k rho~_k S~_k, the typical spread of one component at this state
+    """
+
+    log_rho: np.ndarray
+    rho: np.ndarray
+    means: np.ndarray
+    mean: np.ndarray
+    variance: np.ndarray
+    spread: np.ndarray
+
+
 class VelocityPolicy(Protocol):
     """The call shape every policy shares."""
 
@@ -223,24 +244,19 @@ class VelocityField:
         n = d // 2
         self.n_dims = n
         self.conditioner = mixture.conditioner(np.arange(n))
-        self.covariances = self.conditioner.covariances
+        self.covariances = kernels.as_array(self.conditioner.covariances)
         self.precisions, self.log_norms = component_log_norms(self.covariances)
-        self._flat_covariances = self.covariances.reshape(len(self.covariances), n * n)
         self.state_mean, self.state_scale = scaler.mean_[:n], scaler.scale_[:n]
         self.velocity_mean, self.velocity_scale = scaler.mean_[n:], scaler.scale_[n:]
 
-    def query(self, state: np.ndarray) -> tuple[np.ndarray, ...]:
-        """For a validated physical (D,) state: log rho~ (K,), rho~ (K,), mu~ (K, D), E~ (D,) and
-        V~ (D, D), all in standardised velocity units."""
+    def query(self, state: np.ndarray) -> FieldQuery:
+        """The conditional mixture at a validated physical (D,) state (standardised velocity
+        units)."""
         log_rho, means = self.conditioner.log_weights_and_means(
             (state - self.state_mean) / self.state_scale)
         rho = np.exp(log_rho)
-        mean, variance = mixture_moments(rho, means, self.covariances)
-        return log_rho, rho, means, mean, variance
-
-    def mean_covariance(self, rho: np.ndarray) -> np.ndarray:
-        """sum_k rho~_k S~_k (D, D): the typical spread of one component at this state."""
-        return (rho @ self._flat_covariances).reshape(self.n_dims, self.n_dims)
+        mean, variance, spread = kernels.mixture_moments(rho[None], means[None], self.covariances)
+        return FieldQuery(log_rho, rho, means, mean[0], variance[0], spread[0])
 
     def to_physical(self, z: np.ndarray) -> np.ndarray:
         return z * self.velocity_scale + self.velocity_mean
@@ -274,9 +290,9 @@ class MeanPolicy:
         state = _check_vector(state, "state", n)
         if previous is not None:
             _check_vector(previous, "previous", n)
-        mean, variance = self.field.query(state)[3:]
-        velocity = self.field.to_physical(mean)
-        return velocity, PolicyInfo(velocity, _exploration(self.options, variance), 0)
+        query = self.field.query(state)
+        velocity = self.field.to_physical(query.mean)
+        return velocity, PolicyInfo(velocity, _exploration(self.options, query.variance), 0)
 
 
 class DonutPolicy:
@@ -377,14 +393,13 @@ class DonutPolicy:
 
     def _query(self, state: np.ndarray) -> "_Query":
         field = self.field
-        log_rho, rho, means, mean, variance = field.query(state)
-        eps = _exploration(self.options, variance)
+        q = field.query(state)
+        eps = _exploration(self.options, q.variance)
         r_a, r_b = self.family.radii(eps)
-        dmm = DonutMixture(log_rho + field.log_norms, means, field.precisions, self.family,
+        dmm = DonutMixture(q.log_rho + field.log_norms, q.means, field.precisions, self.family,
                            r_a, r_b)
-        spread = field.mean_covariance(rho)
-        metric = BFGS_METRIC_SCALE * spread if self.options.optimizer == "bfgs" else spread
-        return _Query(dmm, rho, means, mean, eps, r_a, r_b, spread, metric)
+        metric = BFGS_METRIC_SCALE * q.spread if self.options.optimizer == "bfgs" else q.spread
+        return _Query(dmm, q.rho, q.means, q.mean, eps, r_a, r_b, q.spread, metric)
 
     def _ascend(self, query: "_Query", starts: np.ndarray, multiway: bool, fresh: bool,
                 warm_metric: np.ndarray) -> tuple[np.ndarray, Maxima]:
@@ -456,9 +471,9 @@ class BalancedMeanPolicy:
         state = _check_vector(state, "state", n)
         if previous is not None:
             _check_vector(previous, "previous", n)
-        moments = [field.query(state)[3:] for field in self.fields]
-        class_means = np.stack([m for m, _ in moments])
-        class_vars = np.stack([v for _, v in moments])
+        queries = [field.query(state) for field in self.fields]
+        class_means = np.stack([q.mean for q in queries])
+        class_vars = np.stack([q.variance for q in queries])
         pooled_mean, pooled_var = mixture_moments(self._pool, class_means, class_vars)
         to_physical = self.fields[0].to_physical
         velocity = to_physical(self._mix @ class_means)

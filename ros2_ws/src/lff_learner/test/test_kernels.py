@@ -4,11 +4,13 @@ import pytest
 
 from lff_learner import kernels
 from lff_learner.gmm import GaussianMixture
-from lff_learner.policy import DonutPolicy, PolicyOptions, VelocityField
+from lff_learner.policy import (BalancedMeanPolicy, DonutPolicy, MeanPolicy, PolicyOptions,
+                                VelocityField)
 from lff_learner.scaling import Standardizer
 
-CACHED = (kernels.dmm_log_density_and_grad, kernels.dmm_bfgs, kernels.dmm_gradient_ascent,
-          kernels.log_profiles)
+CACHED = (kernels.conditional_log_weights_and_means, kernels.mixture_moments,
+          kernels.largest_eigenvalue, kernels.dmm_log_density_and_grad, kernels.dmm_bfgs,
+          kernels.dmm_gradient_ascent, kernels.log_profiles)
 
 
 def read_only_field(n_dims, rng):
@@ -24,15 +26,25 @@ def read_only_field(n_dims, rng):
     return VelocityField(GaussianMixture.from_parameters(*arrays), scaler)
 
 
-@pytest.mark.parametrize("options", [PolicyOptions(), PolicyOptions(optimizer="gradient"),
-                                     PolicyOptions(first_step="random", multiway="always")])
-def test_policy_queries_after_warm_up_compile_nothing(options):
+POLICIES = {
+    "dmm": lambda fields, options: DonutPolicy(fields[0], options, random_state=0),
+    "mean": lambda fields, options: MeanPolicy(fields[0], options),
+    "balanced": lambda fields, options: BalancedMeanPolicy(fields, [1.0, 2.0], options),
+}
+
+
+@pytest.mark.parametrize("method, options", [
+    ("dmm", PolicyOptions()), ("dmm", PolicyOptions(optimizer="gradient")),
+    ("dmm", PolicyOptions(first_step="random", multiway="always")),
+    ("mean", PolicyOptions()), ("balanced", PolicyOptions())])
+def test_policy_queries_after_warm_up_compile_nothing(method, options):
     kernels.warm_up()
     compiled = [len(kernel.signatures) for kernel in CACHED]
-    assert compiled == [1, 1, 1, 1]
+    assert compiled == [1] * len(CACHED)
     rng = np.random.default_rng(0)
     for n_dims in (1, 7):
-        policy = DonutPolicy(read_only_field(n_dims, rng), options, random_state=0)
+        fields = [read_only_field(n_dims, rng), read_only_field(n_dims, rng)]
+        policy = POLICIES[method](fields, options)
         state, previous = [0] * n_dims, None          # ints: converted at the boundary
         for _ in range(5):
             previous, _ = policy.velocity(state, previous)
