@@ -7,6 +7,7 @@ Usage (after ``source env.sh``)::
     python bench/bench_learner_latency.py                  # 500 Hz and 1 kHz, 10 s per case
     python bench/bench_learner_latency.py --rates 1000 --seconds 5 --no-load
     python bench/bench_learner_latency.py --priority 50    # stream, echo and pinger SCHED_FIFO
+    python bench/bench_learner_latency.py --rounds 3 --seconds 5   # cases in turn, pooled
 
 A separate process (the pinger) publishes sensor_msgs/JointState on /joint_states at the rate
 (absolute deadlines) and timestamps each std_msgs/Float64MultiArray reply on
@@ -41,7 +42,9 @@ Printed per case: replies, drops (states sent without a reply, as the pinger cou
 the learner's ~/status counts them from its publisher's sequence numbers), p50 / p99 / max round trip
 [ms], and the ratios learner/echo of p50 and p99, against the echo alone and the loaded echo.
 Targets: no drops, learner p99 within 1.25 x the echo's p99. The machine is shared: compare
-numbers from the same run. ``--priority N`` runs the learner's stream thread (its ``stream_priority``), the echo's thread and the pinger (the robot
+numbers from the same run, and with ``--rounds`` the cases take turns, so that a busier minute
+of the host falls on all of them rather than on whichever case ran in it. ``--priority N`` runs
+the learner's stream thread (its ``stream_priority``), the echo's thread and the pinger (the robot
 driver's side) under SCHED_FIFO N (:mod:`lff_common.realtime`; where that is refused, each says
 so and runs at normal priority).
 """
@@ -420,7 +423,10 @@ def measure(case: str, group, workdir: Path, seconds: float, rate: float, joints
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--role", choices=["bench", "echo", "pinger", "load"], default="bench")
-    ap.add_argument("--seconds", type=float, default=10.0)
+    ap.add_argument("--seconds", type=float, default=10.0, help="per case and round")
+    ap.add_argument("--rounds", type=int, default=1,
+                    help="measure the cases this many times in turn and pool each case's "
+                         "rounds, so that all cases share the machine's changing load")
     ap.add_argument("--rates", type=float, nargs="+", default=[500.0, 1000.0])
     ap.add_argument("--rate", type=float, default=500.0)
     ap.add_argument("--no-load", action="store_true", help="nothing beside the stream")
@@ -465,26 +471,36 @@ def main() -> None:
                  *([("echo, loaded", d1_joints, echo_states, None, True)] if load else []),
                  ("learner D=1", d1_joints, d1_states, d1_params, load),
                  ("learner D=7", d7_joints, d7_states, {**fixed_k, "demo_bags": wam_bags}, load)]
-        print(f"{args.seconds:g} s of /joint_states per case; round trip to the command reply "
-              f"[ms]; {'a long fit and two query clients beside the learner' if load else 'no load'}"
-              f"{' (and beside the loaded echo)' if load else ''}")
+        rounds = f" x {args.rounds} rounds in turn" if args.rounds > 1 else ""
+        beside = ("a long fit and two query clients beside the learner (and beside the loaded "
+                  "echo)" if load else "no load")
+        print(f"{args.seconds:g} s of /joint_states per case{rounds}; round trip to the command "
+              f"reply [ms]; {beside}")
         print(f"{'rate':>6} {'case':<14}{'replies':>9}{'drops':>7}{'counted':>9}{'p50':>8}"
               f"{'p99':>8}{'max':>8}")
         for rate in args.rates:
-            results = {}
-            for case, joints, states, params, loaded in cases:
-                model_dir = str(workdir / f"m{len(results)}_{rate:g}")
-                if params is None:  # the echo gets a sequence number as an extra first joint
-                    joints = ["bench/seq", *joints]
-                else:
-                    params = {**params, "model_dir": model_dir}
-                name = f"{case.replace(' ', '_').replace('=', '').replace(',', '')}_{rate:g}"
-                rtt, drops, counted = measure(name, group, workdir, args.seconds, rate,
-                                              joints, states, params, loaded, args.priority,
-                                              {**d1_params, "model_dir": model_dir})
-                results[case] = rtt
-                print(f"{rate:>6g} {case:<14}{len(rtt):>9}{drops:>7}"
-                      f"{'-' if counted is None else counted:>9}{np.percentile(rtt, 50):>8.3f}"
+            results, drops, counted = {}, {}, {}
+            for round_ in range(args.rounds):
+                for index, (case, joints, states, params, loaded) in enumerate(cases):
+                    model_dir = str(workdir / f"m{index}_{round_}_{rate:g}")
+                    if params is None:  # the echo gets a sequence number as an extra first joint
+                        joints = ["bench/seq", *joints]
+                    else:
+                        params = {**params, "model_dir": model_dir}
+                    name = (f"{case.replace(' ', '_').replace('=', '').replace(',', '')}"
+                            f"_{rate:g}_{round_}")
+                    rtt, dropped, count = measure(name, group, workdir, args.seconds, rate,
+                                                  joints, states, params, loaded,
+                                                  args.priority,
+                                                  {**d1_params, "model_dir": model_dir})
+                    results.setdefault(case, []).append(rtt)
+                    drops[case] = drops.get(case, 0) + dropped
+                    if count is not None:
+                        counted[case] = counted.get(case, 0) + count
+            results = {case: np.concatenate(rtts) for case, rtts in results.items()}
+            for case, rtt in results.items():
+                print(f"{rate:>6g} {case:<14}{len(rtt):>9}{drops[case]:>7}"
+                      f"{counted.get(case, '-'):>9}{np.percentile(rtt, 50):>8.3f}"
                       f"{np.percentile(rtt, 99):>8.3f}{rtt.max():>8.3f}", flush=True)
             for case in ("learner D=1", "learner D=7"):
                 r = results[case]
