@@ -200,6 +200,20 @@ def dmm_log_density_and_grad(Z: np.ndarray, params: tuple) -> tuple[np.ndarray, 
 
 
 @njit(inline="always")
+def _ascent_direction(metric, gradient, direction):  # noqa: ANN001, ANN202
+    """direction = metric @ gradient for one start (``metric`` (D, D) symmetric), in place;
+    returns gradient^T direction, twice the increase the step promises."""
+    total = 0.0
+    for i in range(gradient.size):
+        acc = 0.0
+        for j in range(gradient.size):
+            acc += metric[i, j] * gradient[j]
+        direction[i] = acc
+        total += gradient[i] * acc
+    return total
+
+
+@njit(inline="always")
 def bfgs(fun, params, x, value, gradient, H, ftol, max_iter):  # noqa: ANN001, ANN201
     """BFGS with a backtracking (Armijo) line search from S starts in lock-step, maximising
     ``fun(X, params) -> (values (S,), gradients (S, D))``; ``x``, ``value``, ``gradient`` and
@@ -224,15 +238,8 @@ def bfgs(fun, params, x, value, gradient, H, ftol, max_iter):  # noqa: ANN001, A
     while iterations < max_iter:
         any_active = False
         for s in range(n_starts):
-            total = 0.0
-            for i in range(d):
-                acc = 0.0
-                for j in range(d):
-                    acc += H[s, i, j] * gradient[s, j]
-                direction[s, i] = acc
-                total += gradient[s, i] * acc
-            slope[s] = total
-            active[s] = active[s] and total > 2.0 * ftol
+            slope[s] = _ascent_direction(H[s], gradient[s], direction[s])
+            active[s] = active[s] and slope[s] > 2.0 * ftol
             any_active = any_active or active[s]
             # Stopped starts take a zero step: they re-evaluate where they are and pass the test.
             step[s] = 1.0 if active[s] else 0.0
@@ -298,13 +305,9 @@ def gradient_ascent(fun, params, x, value, gradient, metric, step, ftol, max_ite
     while iterations < max_iter:
         any_active = False
         for s in range(n_starts):
-            gain = 0.0
+            gain = step * _ascent_direction(metric, gradient[s], direction[s])
             for i in range(d):
-                acc = 0.0
-                for j in range(d):
-                    acc += gradient[s, j] * metric[j, i]
-                direction[s, i] = step * acc
-                gain += gradient[s, i] * direction[s, i]
+                direction[s, i] *= step
             active[s] = active[s] and 0.5 * gain > ftol
             any_active = any_active or active[s]
         if not any_active:
