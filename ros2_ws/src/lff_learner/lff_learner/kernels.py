@@ -29,6 +29,7 @@ log_t0, spread, h0, half_a2), the last four from :func:`profile_constants`.
 from __future__ import annotations
 
 import math
+from typing import Callable
 
 import numpy as np
 from numba import njit
@@ -200,7 +201,7 @@ def dmm_log_density_and_grad(Z: np.ndarray, params: tuple) -> tuple[np.ndarray, 
 
 
 @njit(inline="always")
-def _ascent_direction(metric, gradient, direction):  # noqa: ANN001, ANN202
+def _ascent_direction(metric: np.ndarray, gradient: np.ndarray, direction: np.ndarray) -> float:
     """direction = metric @ gradient for one start (``metric`` (D, D) symmetric), in place;
     returns gradient^T direction, twice the increase the step promises."""
     total = 0.0
@@ -214,7 +215,8 @@ def _ascent_direction(metric, gradient, direction):  # noqa: ANN001, ANN202
 
 
 @njit(inline="always")
-def bfgs(fun, params, x, value, gradient, H, ftol, max_iter):  # noqa: ANN001, ANN201
+def bfgs(fun: Callable, params: tuple, x: np.ndarray, value: np.ndarray, gradient: np.ndarray,
+         H: np.ndarray, ftol: float, max_iter: int) -> int:
     """BFGS with a backtracking (Armijo) line search from S starts in lock-step, maximising
     ``fun(X, params) -> (values (S,), gradients (S, D))``; ``x``, ``value``, ``gradient`` and
     the metrics ``H`` (S, D, D) are updated in place. Returns the iterations run.
@@ -294,7 +296,9 @@ def bfgs(fun, params, x, value, gradient, H, ftol, max_iter):  # noqa: ANN001, A
 
 
 @njit(inline="always")
-def gradient_ascent(fun, params, x, value, gradient, metric, step, ftol, max_iter):  # noqa
+def gradient_ascent(fun: Callable, params: tuple, x: np.ndarray, value: np.ndarray,
+                    gradient: np.ndarray, metric: np.ndarray, step: float, ftol: float,
+                    max_iter: int) -> int:
     """Fixed-step gradient ascent x <- x + step * metric @ g from S starts in lock-step
     ([GB12]), ``metric`` (D, D); updates ``x``, ``value``, ``gradient`` in place and returns
     the iterations run. A start stops once g^T (step metric) g / 2 is at most ``ftol``."""
@@ -325,14 +329,15 @@ def gradient_ascent(fun, params, x, value, gradient, metric, step, ftol, max_ite
 
 
 @njit(cache=True)
-def dmm_bfgs(params, x, value, gradient, H, ftol, max_iter):  # noqa: ANN001, ANN201
+def dmm_bfgs(params: tuple, x: np.ndarray, value: np.ndarray, gradient: np.ndarray,
+             H: np.ndarray, ftol: float, max_iter: int) -> int:
     """:func:`bfgs` on :func:`dmm_log_density_and_grad` (compiled once, cached)."""
     return bfgs(dmm_log_density_and_grad, params, x, value, gradient, H, ftol, max_iter)
 
 
 @njit(cache=True)
-def dmm_gradient_ascent(params, x, value, gradient, metric, step, ftol,  # noqa: ANN001, ANN201
-                        max_iter):
+def dmm_gradient_ascent(params: tuple, x: np.ndarray, value: np.ndarray, gradient: np.ndarray,
+                        metric: np.ndarray, step: float, ftol: float, max_iter: int) -> int:
     """:func:`gradient_ascent` on :func:`dmm_log_density_and_grad` (compiled once, cached)."""
     return gradient_ascent(dmm_log_density_and_grad, params, x, value, gradient, metric, step,
                            ftol, max_iter)
