@@ -7,16 +7,17 @@ a few times and runs a few optimiser iterations, on arrays of 1-7 numbers. In nu
 those small operations costs a microsecond of dispatch, about 30 us an evaluation and as much
 again an iteration, so a query that needs 10 iterations took 0.5 ms at D = 7; compiled, the same
 arithmetic takes a few microseconds and the answers agree to rounding. At control rate the
-difference is larger still: run once every 2 ms, with the caches cold, the numpy path cost about
-three times its tight-loop time on the 2-core machine this was measured on.
+difference is larger still: run once every 2 ms, with the caches cold, the numpy path cost three
+to six times its tight-loop time on the 2-core machine this was measured on.
 
 Everything compiled lives in this one file on purpose: numba's on-disk cache is invalidated by
 changes to the file a cached function is defined in, not by changes to the functions it calls
 from other files.
 
 Layout of the arrays: X (S, D) points, values (S,), gradients (S, D), metrics (S, D, D), all
-float64, C-contiguous and writeable (:func:`as_array`; the callers in :mod:`lff_learner.optimize`
-and :mod:`lff_learner.dmm` make them so: another layout or a read-only array would compile
+float64, C-contiguous and writeable (:func:`as_array`; the callers in :mod:`lff_learner.optimize`,
+:mod:`~lff_learner.dmm`, :mod:`~lff_learner.conditional`, :mod:`~lff_learner.donut` and
+:mod:`~lff_learner.policy` make them so: another layout or a read-only array would compile
 another specialisation at run time).
 
 The first call of each kernel in a process loads it from the cache (tenths of a second) or, on a
