@@ -188,14 +188,9 @@ class DonutSearch:
 class _Query:
     """What one state gives the DMM search (standardised units)."""
 
-    dmm: DonutMixture
-    rho: np.ndarray
-    means: np.ndarray
-    mean: np.ndarray
+    dmm: DonutMixture                # its radii are the donut's at ``eps``
+    conditional: "FieldQuery"
     eps: float
-    r_a: float
-    r_b: float
-    spread: np.ndarray
     metric: np.ndarray
 
 
@@ -333,8 +328,9 @@ class DonutPolicy:
         fresh = previous is None
         own, warm_metric = None, query.metric
         if fresh:
-            first = query.mean if options.first_step == "mean" else self.family.sample(
-                query.rho, query.means, field.conditioner.cond_cholesky, query.r_a, query.r_b,
+            q = query.conditional
+            first = q.mean if options.first_step == "mean" else self.family.sample(
+                q.rho, q.means, field.conditioner.cond_cholesky, query.dmm.r_a, query.dmm.r_b,
                 self._rng)
         else:
             memory = self._memory
@@ -353,7 +349,8 @@ class DonutPolicy:
         velocity = field.to_physical(answer)
         # A copy: the caller may change the returned array before passing it back.
         self._memory = (velocity.copy(), answer, own, found.inverse_hessian[best])
-        return velocity, PolicyInfo(field.to_physical(query.mean), query.eps, found.iterations)
+        return velocity, PolicyInfo(field.to_physical(query.conditional.mean), query.eps,
+                                    found.iterations)
 
     @property
     def warm_start(self) -> object:
@@ -399,7 +396,7 @@ class DonutPolicy:
         dmm = DonutMixture(q.log_rho + field.log_norms, q.means, field.precisions, self.family,
                            r_a, r_b)
         metric = BFGS_METRIC_SCALE * q.spread if self.options.optimizer == "bfgs" else q.spread
-        return _Query(dmm, q.rho, q.means, q.mean, eps, r_a, r_b, q.spread, metric)
+        return _Query(dmm, q, eps, metric)
 
     def _ascend(self, query: "_Query", starts: np.ndarray, multiway: bool, fresh: bool,
                 warm_metric: np.ndarray) -> tuple[np.ndarray, Maxima]:
@@ -408,13 +405,12 @@ class DonutPolicy:
         options, dmm, metric = self.options, query.dmm, query.metric
         if multiway:
             peaks = dmm.log_weights
-            starts = np.concatenate([starts, query.means[peaks >= peaks.max()
-                                                         + np.log(_MULTIWAY_MIN_PEAK)]])
+            keep = peaks >= peaks.max() + np.log(_MULTIWAY_MIN_PEAK)
+            starts = np.concatenate([starts, query.conditional.means[keep]])
         value, gradient = dmm.log_density_and_grad(starts)
         if options.start_check and (fresh or len(starts) > 1):
             starts, value, gradient = self._start_check(dmm, starts, value, gradient, fresh,
-                                                        metric, query.spread, query.r_a,
-                                                        query.r_b)
+                                                        metric, query.conditional.spread)
         if options.optimizer == "bfgs":
             metrics = np.empty(starts.shape + starts.shape[1:])
             metrics[...] = metric
@@ -426,15 +422,15 @@ class DonutPolicy:
                                        max_iter=options.max_iter)
 
     def _start_check(self, dmm: DonutMixture, starts: np.ndarray, value: np.ndarray,
-                     gradient: np.ndarray, fresh: bool, metric: np.ndarray, spread: np.ndarray,
-                     r_a: float, r_b: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                     gradient: np.ndarray, fresh: bool, metric: np.ndarray,
+                     spread: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         flat = promised_gain(gradient, gradient @ metric) <= self.options.ftol
         if not fresh:
             flat[0] = False  # the warm start continues the previous maximum: keep it
         if not flat.any():
             return starts, value, gradient
         variances, axes = np.linalg.eigh(spread)
-        reach = max(donut_width(self.field.n_dims, r_a, r_b, self.options.gamma), 1.0)
+        reach = max(donut_width(self.field.n_dims, dmm.r_a, dmm.r_b, self.options.gamma), 1.0)
         offset = reach * np.sqrt(max(variances[-1], 0.0)) * axes[:, -1]
         moved = np.concatenate([starts[flat] + offset, starts[flat] - offset])
         moved_value, moved_gradient = dmm.log_density_and_grad(moved)
