@@ -120,6 +120,7 @@ class GaussianConditioner:
             [np.einsum("kd,kde->ke", mu_x, u_xx).reshape(-1),
              (np.einsum("kbd,kd->kb", regression, mu_x) - mu_y).reshape(-1)]))
         self.in_dims, self.out_dims = in_dims, out_dims
+        self.params = (self._stack, self._offset, self._log_prior)
         self._n_components, self._n_out = n_components, b
 
     @property

@@ -18,7 +18,7 @@ from .conditional import LOG_2PI
 from .donut import GAMMA, LAMBDA_MAX, DonutFamily
 from lff_common import validation
 
-EXPLORATION_NORMS = ("max_eig", "frobenius", "trace")
+EXPLORATION_NORMS = kernels.EXPLORATION_NORMS
 
 
 def exploration(variance: np.ndarray, norm: str = "max_eig") -> float:
@@ -30,17 +30,8 @@ def exploration(variance: np.ndarray, norm: str = "max_eig") -> float:
     norm : ``"max_eig"`` (largest eigenvalue, the default of math.md §4), ``"frobenius"`` or
         ``"trace"``
     """
-    if norm == "max_eig":
-        size = float(kernels.largest_eigenvalue(kernels.as_array(variance)))
-    elif norm == "frobenius":
-        size = float(np.sqrt((variance * variance).sum()))
-    elif norm == "trace":
-        size = float(np.trace(variance))
-    else:
-        validation.choice(norm, "exploration_norm", EXPLORATION_NORMS)
-    # Rounding can leave a PSD matrix a hair below zero.
-    size = max(size, 0.0)
-    return size / (1.0 + size)
+    validation.choice(norm, "exploration_norm", EXPLORATION_NORMS)
+    return kernels.exploration(kernels.as_array(variance), EXPLORATION_NORMS.index(norm))
 
 
 def component_log_norms(covariances: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -52,12 +52,11 @@ class DonutFamily:
         self.radii_at_0 = (r_b0 * c ** (1.0 / (d + 2.0)), r_b0)
         self.radii_at_1 = (r_b1 * c ** (1.0 / d), r_b1)
         self._log_c = math.log(c)
+        self.params = (self.n_dims, self._log_c, self.gamma, *self.radii_at_0, *self.radii_at_1)
 
     def radii(self, eps: float) -> tuple[float, float]:
         """(r_a, r_b) at exploration ``eps`` in [0, 1] ([GB12] Eq. 15); not validated (hot path)."""
-        (a0, b0), (a1, b1) = self.radii_at_0, self.radii_at_1
-        keep = 1.0 - eps
-        return keep * (a0 - a1) + a1, keep * (b0 - b1) + b1
+        return kernels.donut_radii(eps, self.params[3:])
 
     def log_profile(self, q: np.ndarray, r_a: float, r_b: float) -> tuple[np.ndarray, np.ndarray]:
         """h(q) and dh/dq for squared Mahalanobis radii ``q`` (any shape).

@@ -1,6 +1,7 @@
-"""Compiled kernels of a velocity query: Gaussian conditioning and mixture moments (GMR), the
-largest eigenvalue behind eps, the donut's log profile, the donut mixture's log-density and
-gradient, batched BFGS and gradient ascent (numba, cached on disk).
+"""Compiled kernels of a velocity query: Gaussian conditioning and mixture moments (GMR), eps
+from the conditional variance, the donut's radii and log profile, the donut mixture's
+log-density and gradient, batched BFGS and gradient ascent, a whole warm-started step of the DMM
+policy in one call, and the envelope's checks of a state and a velocity (numba, cached on disk).
 
 Why compiled: a warm-started query of the DMM policy conditions the mixture, evaluates the DMM
 a few times and runs a few optimiser iterations, on arrays of 1-7 numbers. In numpy each of
@@ -8,7 +9,10 @@ those small operations costs a microsecond of dispatch, about 30 us an evaluatio
 again an iteration, so a query that needs 10 iterations took 0.5 ms at D = 7; compiled, the same
 arithmetic takes a few microseconds and the answers agree to rounding. At control rate the
 difference is larger still: run once every 2 ms, with the caches cold, the numpy path cost three
-to six times its tight-loop time on the 2-core machine this was measured on.
+to six times its tight-loop time on the 2-core machine this was measured on. The same holds for
+the Python around the kernels, which is why a trajectory's later steps are one call
+(:func:`dmm_step`): paced by a 2 ms sleep, the thirty-odd Python-level operations of a step cost
+more than the step's arithmetic.
 
 Everything compiled lives in this one file on purpose: numba's on-disk cache is invalidated by
 changes to the file a cached function is defined in, not by changes to the functions it calls
@@ -16,13 +20,13 @@ from other files.
 
 Layout of the arrays: X (S, D) points, values (S,), gradients (S, D), metrics (S, D, D), all
 float64, C-contiguous and writeable (:func:`as_array`; the callers in :mod:`lff_learner.optimize`,
-:mod:`~lff_learner.dmm`, :mod:`~lff_learner.conditional`, :mod:`~lff_learner.donut` and
-:mod:`~lff_learner.policy` make them so: another layout or a read-only array would compile
+:mod:`~lff_learner.dmm`, :mod:`~lff_learner.conditional`, :mod:`~lff_learner.donut`,
+:mod:`~lff_learner.policy` and :mod:`~lff_learner.envelope` make them so: another layout or a read-only array would compile
 another specialisation at run time).
 
 The first call of each kernel in a process loads it from the cache (tenths of a second) or, on a
-fresh install or after this file changed, compiles it (seconds): a control loop calls
-:func:`warm_up` before it starts.
+fresh install or after this file changed, compiles it (about 20 s for all; the project's set-up
+does it once): a control loop calls :func:`warm_up` before it starts.
 
 ``params`` of the DMM objective: (log_weights (K,), means (K, D), precisions (K, D, D),
 log_t0, spread, h0, half_a2), the last four from :func:`profile_constants`.
@@ -123,6 +127,52 @@ def largest_eigenvalue(matrix: np.ndarray) -> float:
     return np.linalg.eigvalsh(matrix)[-1]
 
 
+EXPLORATION_NORMS = ("max_eig", "frobenius", "trace")
+"""The norms of the conditional variance behind eps, in the order of their codes here."""
+
+
+@njit(cache=True)
+def exploration(variance: np.ndarray, norm: int) -> float:
+    """eps = ||V|| / (1 + ||V||) of a (D, D) covariance, ``norm`` the index of the norm in
+    :data:`EXPLORATION_NORMS`."""
+    if norm == 0:
+        size = largest_eigenvalue(variance)
+    elif norm == 1:
+        size = math.sqrt(np.sum(variance * variance))
+    else:
+        size = np.trace(variance)
+    # Rounding can leave a PSD matrix a hair below zero.
+    size = max(size, 0.0)
+    return size / (1.0 + size)
+
+
+@njit(cache=True)
+def envelope_state(state: np.ndarray, region: np.ndarray, low: np.ndarray,
+                   high: np.ndarray) -> tuple[float, int]:
+    """How far a (D,) state lies outside the (D, 2) [min, max] ``region`` (0 inside), and the
+    first joint outside [low, high] (D,) (-1: none; a NaN is outside)
+    (:meth:`lff_learner.envelope.Envelope.check`)."""
+    excursion = 0.0
+    first = -1
+    for i in range(state.size):
+        excursion = max(excursion, region[i, 0] - state[i], state[i] - region[i, 1])
+        if first < 0 and not (low[i] <= state[i] <= high[i]):
+            first = i
+    return excursion, first
+
+
+@njit(cache=True)
+def scale_to_limits(velocity: np.ndarray, limits: np.ndarray) -> tuple[np.ndarray, float]:
+    """``velocity`` (D,) scaled down, direction kept, until no |v_i| exceeds ``limits`` (D,)
+    (a copy only when scaled), and the largest |v_i| / limit_i before scaling."""
+    fraction = 0.0
+    for i in range(velocity.size):
+        fraction = max(fraction, abs(velocity[i]) / limits[i])
+    if fraction > 1.0:
+        return velocity / fraction, fraction
+    return velocity, fraction
+
+
 def as_array(values: object) -> np.ndarray:
     """``values`` as a float64, C-contiguous, writeable array (itself when it is one, which
     this tests in 0.3 us where ``np.require`` takes 1.4 us: it runs several times a query)."""
@@ -133,6 +183,7 @@ def as_array(values: object) -> np.ndarray:
     return np.array(values, dtype=np.float64, order="C")
 
 
+@njit(cache=True)
 def profile_constants(n_dims: int, log_c: float, gamma: float, r_a: float,
                       r_b: float) -> tuple[float, float, float, float]:
     """(log_t0, spread, h0, half_a2) of the donut log profile at radii (r_a, r_b):
@@ -344,6 +395,82 @@ def dmm_gradient_ascent(params: tuple, x: np.ndarray, value: np.ndarray, gradien
                            ftol, max_iter)
 
 
+@njit(cache=True)
+def donut_radii(eps: float, radii: tuple) -> tuple[float, float]:
+    """(r_a, r_b) at exploration eps, on the line between ``radii`` = (r_a(0), r_b(0), r_a(1),
+    r_b(1)) ([GB12] Eq. 15, :meth:`lff_learner.donut.DonutFamily.radii`)."""
+    a0, b0, a1, b1 = radii
+    keep = 1.0 - eps
+    return keep * (a0 - a1) + a1, keep * (b0 - b1) + b1
+
+
+@njit(cache=True)
+def field_query(field: tuple, state: np.ndarray) -> tuple:
+    """The state-velocity GMM conditioned on a physical (D,) state: (log rho~ (K,), rho~ (K,),
+    mu~ (K, D), E~ (D,), V~ (D, D), sum_k rho~_k S~_k (D, D)), velocities standardised.
+    ``field``: :attr:`lff_learner.policy.VelocityField.params`."""
+    state_mean, state_scale, stack, offset, log_prior, covariances = field[:6]
+    x = np.empty((1, state.size))
+    for i in range(state.size):
+        x[0, i] = (state[i] - state_mean[i]) / state_scale[i]
+    log_rho, means = conditional_log_weights_and_means(x, stack, offset, log_prior,
+                                                       covariances.shape[1])
+    rho = np.exp(log_rho)
+    mean, variance, spread = mixture_moments(rho, means, covariances)
+    return log_rho[0], rho[0], means[0], mean[0], variance[0], spread[0]
+
+
+@njit(cache=True)
+def dmm_query(field: tuple, family: tuple, exploration_norm: int, fixed_eps: float,
+              state: np.ndarray) -> tuple:
+    """The DMM at a physical (D,) state: (:func:`field_query`'s six, eps, r_a, r_b, the
+    objective's ``params``). ``family`` = (D, log c, gamma, r_a(0), r_b(0), r_a(1), r_b(1))
+    (:attr:`lff_learner.donut.DonutFamily.params`); ``fixed_eps`` >= 0 replaces the eps of
+    the conditional variance."""
+    log_rho, rho, means, mean, variance, spread = field_query(field, state)
+    eps = fixed_eps if fixed_eps >= 0.0 else exploration(variance, exploration_norm)
+    n_dims, log_c, gamma = family[0], family[1], family[2]
+    r_a, r_b = donut_radii(eps, family[3:])
+    log_t0, width, h0, half_a2 = profile_constants(n_dims, log_c, gamma, r_a, r_b)
+    params = (log_rho + field[6], means, field[7], log_t0, width, h0, half_a2)
+    return log_rho, rho, means, mean, variance, spread, eps, r_a, r_b, params
+
+
+@njit(cache=True)
+def dmm_step(field: tuple, family: tuple, settings: tuple, state: np.ndarray,
+             first: np.ndarray, metric: np.ndarray,
+             warm: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, int, np.ndarray]:
+    """One warm-started step of the DMM policy at a physical (D,) state, as one compiled call:
+    :func:`dmm_query`, then a local ascent from ``first`` (D,) (standardised).
+
+    ``settings`` = (exploration norm, fixed eps or -1, 0 for BFGS or 1 for gradient ascent,
+    BFGS metric scale, ftol, max_iter, gradient step). BFGS starts from the metric (D, D) when
+    ``warm`` (the last step's), else from the metric scale times the components' spread;
+    gradient ascent always uses the spread. Returns the answer (standardised and physical),
+    E~ (physical), eps, the iterations and the final metric.
+    """
+    norm, fixed_eps, optimizer, metric_scale, ftol, max_iter, step = settings
+    query = dmm_query(field, family, norm, fixed_eps, state)
+    mean, spread, eps, params = query[3], query[5], query[6], query[9]
+    velocity_mean, velocity_scale = field[8], field[9]
+    x = np.empty((1, first.size))
+    x[0] = first
+    value, gradient = dmm_log_density_and_grad(x, params)
+    if optimizer == 0:
+        H = np.empty((1, first.size, first.size))
+        H[0] = metric if warm else metric_scale * spread
+        iterations = bfgs(dmm_log_density_and_grad, params, x, value, gradient, H, ftol,
+                          max_iter)
+        final = H[0]
+    else:
+        iterations = gradient_ascent(dmm_log_density_and_grad, params, x, value, gradient,
+                                     spread, step, ftol, max_iter)
+        final = spread
+    answer = x[0]
+    return (answer, answer * velocity_scale + velocity_mean,
+            mean * velocity_scale + velocity_mean, eps, iterations, final)
+
+
 def warm_up() -> None:
     """Load (or compile) every cached kernel now, on a one-component DMM of D = 1, so that the
     first query of a control loop does not pay for it."""
@@ -359,3 +486,16 @@ def warm_up() -> None:
                                                        np.zeros(2), np.zeros(1), 1)
     mixture_moments(np.exp(log_rho), means, np.ones((1, 1, 1)))
     largest_eigenvalue(np.eye(2))
+    envelope_state(np.zeros(1), np.zeros((1, 2)), -np.ones(1), np.ones(1))
+    scale_to_limits(np.ones(1), np.ones(1))
+    for norm in range(len(EXPLORATION_NORMS)):
+        exploration(np.eye(1), norm)
+    field = (np.zeros(1), np.ones(1), np.ones((1, 2)), np.zeros(2), np.zeros(1), np.ones((1, 1, 1)),
+             np.zeros(1), np.ones((1, 1, 1)), np.zeros(1), np.ones(1))
+    family = (1, math.log(0.5), 2.0, 1.0, 0.9, 1.2, 1.0)
+    field_query(field, np.zeros(1))
+    dmm_query(field, family, 0, -1.0, np.zeros(1))
+    for optimizer in (0, 1):
+        for warm in (True, False):
+            dmm_step(field, family, (0, -1.0, optimizer, 2.0, 1e-4, 5, 0.1), np.zeros(1),
+                     np.zeros(1), np.ones((1, 1)), warm)

@@ -15,7 +15,9 @@ the GMR mean velocity, the exploration eps and the optimiser's iteration count.
 
 The GMMs live in standardised units (:mod:`lff_learner.scaling`): eps and the DMM maximisation are
 computed there and only the answer is mapped back. A :class:`VelocityField` holds everything that
-does not depend on the state, so a query costs a few small array operations.
+does not depend on the state, so a query costs a few small array operations, and every later
+step of a DMM trajectory (a local ascent from the previous answer) is one compiled call
+(:func:`lff_learner.kernels.dmm_step`).
 
 First step (``first_step``): ``"random"`` draws the first velocity of a trajectory from the DMM
 itself ([GB12] Algorithm 1, rejection sampling: :meth:`~lff_learner.donut.DonutFamily.sample`)
@@ -64,6 +66,8 @@ BFGS_METRIC_SCALE = 2.0
 # Multi-way search skips components whose peak (weight / sqrt|S~|) is below this fraction of the
 # highest: their donut is buried under the others and would only cost a start.
 _MULTIWAY_MIN_PEAK = 1e-3
+# The metric argument of a compiled step that is not warm (it is not read).
+_NO_METRIC = np.empty((0, 0))
 
 
 @dataclass(frozen=True)
@@ -243,21 +247,29 @@ class VelocityField:
         self.precisions, self.log_norms = component_log_norms(self.covariances)
         self.state_mean, self.state_scale = scaler.mean_[:n], scaler.scale_[:n]
         self.velocity_mean, self.velocity_scale = scaler.mean_[n:], scaler.scale_[n:]
+        # What the compiled queries take (:func:`lff_learner.kernels.field_query`).
+        self.params = tuple(kernels.as_array(a) for a in (
+            self.state_mean, self.state_scale, *self.conditioner.params, self.covariances,
+            self.log_norms, self.precisions, self.velocity_mean, self.velocity_scale))
 
     def query(self, state: np.ndarray) -> FieldQuery:
         """The conditional mixture at a validated physical (D,) state (standardised velocity
         units)."""
-        log_rho, means = self.conditioner.log_weights_and_means(
-            (state - self.state_mean) / self.state_scale)
-        rho = np.exp(log_rho)
-        mean, variance, spread = kernels.mixture_moments(rho[None], means[None], self.covariances)
-        return FieldQuery(log_rho, rho, means, mean[0], variance[0], spread[0])
+        return FieldQuery(*kernels.field_query(self.params, kernels.as_array(state)))
 
     def to_physical(self, z: np.ndarray) -> np.ndarray:
         return z * self.velocity_scale + self.velocity_mean
 
     def to_standardised(self, velocity: np.ndarray) -> np.ndarray:
         return (velocity - self.velocity_mean) / self.velocity_scale
+
+
+def _equal(value: object, array: np.ndarray) -> bool:
+    """np.array_equal(value, array), in a quarter of its time for an array ``value`` (this runs
+    at control rate)."""
+    if type(value) is np.ndarray:
+        return value.shape == array.shape and bool((value == array).all())
+    return np.array_equal(value, array)
 
 
 def _check_vector(value: object, name: str, n: int) -> np.ndarray:
@@ -309,21 +321,36 @@ class DonutPolicy:
     only saves iterations. A policy serves one trajectory at a time: create one per concurrent
     trajectory, or save its :attr:`warm_start` and :meth:`resume` it to try the next state of a
     trajectory more than once.
+
+    The options are fixed at construction (the donut family and the compiled step's settings
+    are derived from them): a policy with other options is another policy.
     """
 
     def __init__(self, field: VelocityField, options: PolicyOptions | None = None,
                  random_state: validation.RandomState = None) -> None:
         self.field = field
-        self.options = options or PolicyOptions()
-        self.family = DonutFamily(field.n_dims, self.options.gamma, self.options.lambda_max)
+        self._options = o = options or PolicyOptions()
+        self.family = DonutFamily(field.n_dims, o.gamma, o.lambda_max)
         self._rng = validation.random_state(random_state)
+        # The options as the compiled step takes them (:func:`lff_learner.kernels.dmm_step`).
+        self._settings = (EXPLORATION_NORMS.index(o.exploration_norm),
+                          -1.0 if o.exploration is None else float(o.exploration),
+                          OPTIMIZERS.index(o.optimizer), BFGS_METRIC_SCALE, float(o.ftol),
+                          int(o.max_iter), float(o.learning_rate))
         # (last answer [physical], last answer, the one before or None [standardised], metric)
         self._memory: tuple[np.ndarray, np.ndarray, np.ndarray | None, np.ndarray] | None = None
 
+    @property
+    def options(self) -> PolicyOptions:
+        """The policy's options (read-only)."""
+        return self._options
+
     def velocity(self, state: object, previous: object = None) -> tuple[np.ndarray, PolicyInfo]:
-        field, options = self.field, self.options
+        field, options = self.field, self._options
         n = field.n_dims
         state = _check_vector(state, "state", n)
+        if previous is not None and options.multiway != "always":
+            return self._step(state, previous)
         query = self._query(state)
         fresh = previous is None
         own, warm_metric = None, query.metric
@@ -333,12 +360,9 @@ class DonutPolicy:
                 q.rho, q.means, field.conditioner.cond_cholesky, query.dmm.r_a, query.dmm.r_b,
                 self._rng)
         else:
-            memory = self._memory
-            if memory is not None and np.array_equal(previous, memory[0]):
-                own, warm_metric = memory[1], memory[3]
-                first = own if memory[2] is None else 2.0 * own - memory[2]
-            else:
-                first = field.to_standardised(_check_vector(previous, "previous", n))
+            first, own = self._first_guess(previous)
+            if own is not None:
+                warm_metric = self._memory[3]
         # A random first step picks the basin the trajectory ascends in ([GB12] Algorithm 1);
         # a Multi-way search from it would only find the best maximum again.
         multiway = options.multiway == "always" or (options.multiway == "first" and fresh
@@ -351,6 +375,27 @@ class DonutPolicy:
         self._memory = (velocity.copy(), answer, own, found.inverse_hessian[best])
         return velocity, PolicyInfo(field.to_physical(query.conditional.mean), query.eps,
                                     found.iterations)
+
+    def _first_guess(self, previous: object) -> tuple[np.ndarray, np.ndarray | None]:
+        """The warm start from ``previous`` (standardised) and, when it is this policy's own
+        last answer, that answer (else None)."""
+        memory = self._memory
+        if memory is not None and _equal(previous, memory[0]):
+            own = memory[1]
+            return (own if memory[2] is None else 2.0 * own - memory[2]), own
+        n = self.field.n_dims
+        return self.field.to_standardised(_check_vector(previous, "previous", n)), None
+
+    def _step(self, state: np.ndarray, previous: object) -> tuple[np.ndarray, PolicyInfo]:
+        """A warm-started local ascent, in one compiled call (:func:`kernels.dmm_step`)."""
+        first, own = self._first_guess(previous)
+        warm = own is not None
+        answer, velocity, mean, eps, iterations, metric = kernels.dmm_step(
+            self.field.params, self.family.params, self._settings, kernels.as_array(state),
+            kernels.as_array(first), kernels.as_array(self._memory[3]) if warm else _NO_METRIC,
+            warm)
+        self._memory = (velocity.copy(), answer, own, metric)
+        return velocity, PolicyInfo(mean, eps, iterations)
 
     @property
     def warm_start(self) -> object:
@@ -389,12 +434,12 @@ class DonutPolicy:
         return DonutSearch(query.dmm, query.eps, ascended, found)
 
     def _query(self, state: np.ndarray) -> "_Query":
-        field = self.field
-        q = field.query(state)
-        eps = _exploration(self.options, q.variance)
-        r_a, r_b = self.family.radii(eps)
-        dmm = DonutMixture(q.log_rho + field.log_norms, q.means, field.precisions, self.family,
-                           r_a, r_b)
+        field, settings = self.field, self._settings
+        *q, eps, r_a, r_b, params = kernels.dmm_query(field.params, self.family.params,
+                                                      settings[0], settings[1],
+                                                      kernels.as_array(state))
+        q = FieldQuery(*q)
+        dmm = DonutMixture(params[0], q.means, field.precisions, self.family, r_a, r_b)
         metric = BFGS_METRIC_SCALE * q.spread if self.options.optimizer == "bfgs" else q.spread
         return _Query(dmm, q, eps, metric)
 

@@ -1,16 +1,18 @@
 """The compiled kernels: loaded once before a control loop, never compiled inside it."""
 import numpy as np
 import pytest
+from numba.core.dispatcher import Dispatcher
 
 from lff_learner import kernels
+from lff_learner.envelope import Envelope, Limits
 from lff_learner.gmm import GaussianMixture
 from lff_learner.policy import (BalancedMeanPolicy, DonutPolicy, MeanPolicy, PolicyOptions,
                                 VelocityField)
 from lff_learner.scaling import Standardizer
 
-CACHED = (kernels.conditional_log_weights_and_means, kernels.mixture_moments,
-          kernels.largest_eigenvalue, kernels.dmm_log_density_and_grad, kernels.dmm_bfgs,
-          kernels.dmm_gradient_ascent, kernels.log_profiles)
+# Every kernel compiled and cached on its own (the inlined optimiser loops are part of theirs).
+CACHED = [kernel for kernel in vars(kernels).values()
+          if isinstance(kernel, Dispatcher) and kernel.targetoptions.get("inline") != "always"]
 
 
 def read_only_field(n_dims, rng):
@@ -40,15 +42,21 @@ POLICIES = {
 def test_policy_queries_after_warm_up_compile_nothing(method, options):
     kernels.warm_up()
     compiled = [len(kernel.signatures) for kernel in CACHED]
-    assert compiled == [1] * len(CACHED)
+    assert max(compiled) == 1  # (0: called by other kernels only)
     rng = np.random.default_rng(0)
     for n_dims in (1, 7):
         fields = [read_only_field(n_dims, rng), read_only_field(n_dims, rng)]
         policy = POLICIES[method](fields, options)
+        joints = [f"j{i}" for i in range(n_dims)]
+        region = np.column_stack([np.full(n_dims, -1.0), np.ones(n_dims)])
+        region.flags.writeable = False
+        envelope = Envelope(joints, region, Limits.given(joints, [0.01] * n_dims))
         state, previous = [0] * n_dims, None          # ints: converted at the boundary
         for _ in range(5):
             previous, _ = policy.velocity(state, previous)
             assert np.isfinite(previous).all()
             state = list(np.asarray(state) + 0.002 * previous)
+            assert envelope.check(np.asarray(state))[1] is None
+            assert envelope.bound(previous)[1] > 0
     # Another specialisation would have been compiled inside the control loop (seconds).
     assert [len(kernel.signatures) for kernel in CACHED] == compiled

@@ -270,6 +270,34 @@ def test_a_resumed_warm_start_repeats_the_trajectory_it_was_saved_from():
                           DonutPolicy(field).velocity(states[2], second)[0])
 
 
+@pytest.mark.parametrize("optimizer", ["bfgs", "gradient"])
+@pytest.mark.parametrize("n_dims", [1, 7])
+def test_the_one_call_warm_step_is_the_general_search_from_the_same_start(n_dims, optimizer):
+    """A trajectory's later steps run as one compiled call; a search with Multi-way starts
+    runs the general path. From the same start and metric both must find the same maximum."""
+    rng = np.random.default_rng(n_dims)
+    d = 2 * n_dims
+    factors = rng.normal(size=(4, d, d))
+    field = VelocityField(GaussianMixture.from_parameters(
+        np.full(4, 0.25), rng.normal(size=(4, d)), factors @ np.swapaxes(factors, 1, 2)
+        + np.eye(d)), IDENTITY if n_dims == 1 else Standardizer.from_parameters(
+        np.zeros(d), np.ones(d)))
+    policy = DonutPolicy(field, PolicyOptions(optimizer=optimizer))
+    state = np.zeros(n_dims)
+    previous, _ = policy.velocity(state)
+    for _ in range(20):
+        state = state + 0.01 * previous
+        first, own = policy._first_guess(previous)
+        query = policy._query(state)
+        _, found = policy._ascend(query, first[None], False, False, policy._memory[3])
+        expected = field.to_physical(found.x[found.best()])
+        previous, info = policy.velocity(state, previous)
+        assert own is not None
+        assert np.array_equal(previous, expected)
+        assert info.iterations == found.iterations
+        assert info.exploration == query.eps
+
+
 def test_an_answer_changed_by_the_caller_is_taken_as_given():
     policy = DonutPolicy(two_mode_field())
     state = np.array([0.0])
