@@ -135,7 +135,7 @@ def float_array(value: Any, name: str, *, ndim: int | None = None,
                                  f"{array.shape} (axis {axis})")
     if columns is not None and (array.ndim == 0 or array.shape[-1] != columns):
         raise ValueError(f"{name} must have {columns} columns, got shape {array.shape}")
-    if finite and not np.all(np.isfinite(array)):
+    if finite and not np.isfinite(array).all():
         bad = np.argwhere(~np.isfinite(array))[0]
         raise ValueError(f"{name} must be finite (no NaN or infinite values), got "
                          f"{array[tuple(bad)]} at index {tuple(int(i) for i in bad)}")

@@ -23,6 +23,7 @@ from typing import Sequence
 
 import numpy as np
 
+from . import kernels
 from lff_common import validation
 
 MIN_MARGIN = 0.05
@@ -142,35 +143,36 @@ class Envelope:
             raise ValueError("region must hold [min, max] per joint")
         fraction = validation.positive(self.margin_fraction, "margin_fraction", allow_zero=True)
         margin = np.maximum(fraction * (region[:, 1] - region[:, 0]), MIN_MARGIN)
-        object.__setattr__(self, "region", region)
+        object.__setattr__(self, "region", kernels.as_array(region))
         object.__setattr__(self, "margin", margin)
         low, high = region[:, 0] - margin, region[:, 1] + margin
         if self.limits is not None:
             low, high = np.maximum(low, self.limits.lower), np.minimum(high, self.limits.upper)
-        object.__setattr__(self, "low", low)
-        object.__setattr__(self, "high", high)
+        object.__setattr__(self, "low", kernels.as_array(low))
+        object.__setattr__(self, "high", kernels.as_array(high))
+        object.__setattr__(self, "_speed_limits",
+                           None if self.limits is None else kernels.as_array(self.limits.velocity))
 
-    def excursion(self, state: np.ndarray) -> float:
-        """How far (D,) ``state`` lies outside the demonstrated region [rad] (0 inside)."""
-        below = self.region[:, 0] - state
-        above = state - self.region[:, 1]
-        return float(max(np.max(below), np.max(above), 0.0))
+    def check(self, state: np.ndarray) -> tuple[float, str | None]:
+        """How far a (D,) float64 ``state`` [rad] lies outside the demonstrated region [rad]
+        (0 inside), and why it is outside the envelope (None when it is inside; a non-finite
+        state is outside)."""
+        excursion, i = kernels.envelope_state(kernels.as_array(state), self.region, self.low,
+                                              self.high)
+        if i < 0:
+            return excursion, None
+        return excursion, (f"{self.joints[i]} at {state[i]:.4g} rad is outside the demonstrated "
+                           f"range [{self.region[i, 0]:.4g}, {self.region[i, 1]:.4g}] rad by "
+                           f"more than its margin {self.margin[i]:.3g} rad (or its joint limits)")
 
     def outside(self, state: np.ndarray) -> str | None:
-        """Why (D,) ``state`` [rad] is outside the envelope, or None when it is inside (a
-        non-finite state is outside)."""
-        bad = ~((state >= self.low) & (state <= self.high))
-        if not bad.any():
-            return None
-        i = int(np.flatnonzero(bad)[0])
-        return (f"{self.joints[i]} at {state[i]:.4g} rad is outside the demonstrated range "
-                f"[{self.region[i, 0]:.4g}, {self.region[i, 1]:.4g}] rad by more than its "
-                f"margin {self.margin[i]:.3g} rad (or its joint limits)")
+        """Why (D,) ``state`` [rad] is outside the envelope, or None when it is inside."""
+        return self.check(state)[1]
 
     def bound(self, velocity: np.ndarray) -> tuple[np.ndarray, float]:
-        """``velocity`` scaled down (direction kept) to the velocity limits, and the largest
-        |v_i| / limit_i before scaling (0 without limits)."""
-        if self.limits is None:
+        """``velocity`` (D,) float64 scaled down (direction kept) to the velocity limits (itself
+        when within them), and the largest |v_i| / limit_i before scaling (0 without
+        limits)."""
+        if self._speed_limits is None:
             return velocity, 0.0
-        fraction = float(np.max(np.abs(velocity) / self.limits.velocity))
-        return (velocity / fraction if fraction > 1.0 else velocity), fraction
+        return kernels.scale_to_limits(kernels.as_array(velocity), self._speed_limits)

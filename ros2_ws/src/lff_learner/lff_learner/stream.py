@@ -201,8 +201,8 @@ class TrialStream:
         self._last_stamp = stamp_ns
         envelope = self.envelope
         if envelope is not None:
-            self._excursion = max(self._excursion, envelope.excursion(state))
-            outside = envelope.outside(state)
+            excursion, outside = envelope.check(state)
+            self._excursion = max(self._excursion, excursion)
             if outside is not None:
                 self.stop(f"{LEFT_REGION}: {outside}")
                 return None
@@ -216,7 +216,7 @@ class TrialStream:
         if envelope is not None:
             command, fraction = envelope.bound(velocity)
             self._fraction = max(self._fraction, fraction)
-            self._bounded += command is not velocity
+            self._bounded += fraction > 1.0
         self._command = command
         self._digest.update(command.tobytes())
         speed = math.sqrt(float(command @ command))
