@@ -112,6 +112,7 @@ class ModelServer:
         self.compute = compute or run_here
         self.store = CheckpointStore(config.model_dir) if config.model_dir else None
         self.model: LearnedModel | None = None
+        self._served_envelope: Envelope | None = None  # the model's (:meth:`_envelope`)
         self.checkpoint = ""
         self.stream: TrialStream | None = None
         self.lock = threading.RLock()
@@ -355,7 +356,11 @@ class ModelServer:
         return None
 
     def _envelope(self) -> Envelope:
-        return self.model.envelope(self.config.region_margin)
+        # Built once per model (the parameters are read-only): queries at 100 Hz would
+        # otherwise build it each time, in the loop that serves the stream.
+        if self._served_envelope is None:
+            self._served_envelope = self.model.envelope(self.config.region_margin)
+        return self._served_envelope
 
     def _seed(self, purpose: str) -> int:
         model = self.model
@@ -364,6 +369,7 @@ class ModelServer:
 
     def _install(self, model: LearnedModel, checkpoint: str) -> None:
         self.model = model
+        self._served_envelope = None
         self.checkpoint = checkpoint
         self._trials_on_model = 0
 
