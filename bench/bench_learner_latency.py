@@ -209,9 +209,10 @@ def run_pinger(joints: list[str], states_file: str, seconds: float, result_file:
                                              "replies": arrivals, "learner_dropped": counted}))
 
 
-def run_load(bags: list[str], seconds: float) -> None:
+def run_load(bags: list[str], seconds: float, state: list[float]) -> None:
     """What runs beside the stream: a long fit started just before the trial, and two
-    ~/query_velocity clients at about 100 Hz each."""
+    ~/query_velocity clients at about 100 Hz each, asking for the first step of a trajectory
+    (the search with Multi-way starts, the dearest query) at ``state``."""
     import rclpy
     from rclpy.executors import MultiThreadedExecutor
 
@@ -238,9 +239,11 @@ def run_load(bags: list[str], seconds: float) -> None:
         client.wait_for_service(timeout_sec=30)
         while time.monotonic() < end:
             try:
-                call(client, QueryVelocity.Request(position=[0.0], previous=[]), 1.0)
+                reply = call(client, QueryVelocity.Request(position=state, previous=[]), 1.0)
             except PeerError:
-                pass
+                continue
+            if not reply.ok:
+                raise SystemExit(f"the load's query was refused: {reply.message}")
             time.sleep(0.01)
 
     kinds = os.environ.get("LFF_BENCH_LOAD", "fit,queries").split(",")  # for a breakdown
@@ -389,7 +392,10 @@ def measure(case: str, group, workdir: Path, seconds: float, rate: float, joints
         if load:
             loader = group.start(f"{case}_load", [
                 sys.executable, __file__, "--role", "load", "--seconds", str(seconds),
-                "--bags", json.dumps(list(params["demo_bags"]))])
+                "--bags", json.dumps(list(params["demo_bags"])),
+                # a state of the model the load queries (the echo's carry its sequence first)
+                "--query-state", json.dumps(
+                    (states[0] if learner_params is not None else states[0, 1:]).tolist())])
             if not loader.wait_for_output("load running", 60):
                 raise SystemExit(f"{case}: the load did not start:\n{loader.log_text()}")
             time.sleep(1.0)  # the long fit is under way before the trial starts
@@ -435,6 +441,7 @@ def main() -> None:
                          "(0: normal)")
     ap.add_argument("--joints", default="[]")
     ap.add_argument("--bags", default="[]")
+    ap.add_argument("--query-state", default="[0.0]")
     ap.add_argument("--states")
     ap.add_argument("--result")
     ap.add_argument("--start-trial", action="store_true")
@@ -447,7 +454,7 @@ def main() -> None:
         return run_pinger(json.loads(args.joints), args.states, args.seconds, args.result,
                           args.start_trial, args.rate, args.priority)
     if args.role == "load":
-        return run_load(json.loads(args.bags), args.seconds)
+        return run_load(json.loads(args.bags), args.seconds, json.loads(args.query_state))
 
     from lff_common.processes import ProcessGroup
 
