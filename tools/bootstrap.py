@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Set up everything the project needs, idempotently: venv, pinned packages, wheel repairs,
-the ``ros2`` stand-in and the colcon build of ``ros2_ws``.
+the ``ros2`` stand-in, the colcon build of ``ros2_ws`` and the learner's compiled kernels.
 
 Run by ``make setup`` (and so by ``make test`` and ``make demo``) with the machine's own Python
 3. Every step is skipped when a stamp says its inputs are unchanged, so a second run with
@@ -221,6 +221,22 @@ def ensure_build(env: dict[str, str], system: bool) -> None:
     write_stamp("build", key)
 
 
+def ensure_kernels() -> None:
+    """Compile the learner's numba kernels into their on-disk cache now, so that neither the
+    first node that serves a model nor the first test pays for it (numba compiles them again
+    after a change of kernels.py or of the packages)."""
+    source = WS / "src" / "lff_learner" / "lff_learner" / "kernels.py"
+    key = digest((STAMPS / "packages").read_text(), source.read_bytes())
+    if stamp_ok("kernels", key):
+        return
+    say("compiling the learner's kernels (first run: about 20 s) ...")
+    t0 = time.monotonic()
+    run(["bash", "-c", "source env.sh && python -c "
+         "'from lff_learner import kernels; kernels.warm_up()'"])
+    say(f"kernels compiled in {time.monotonic() - t0:.0f} s")
+    write_stamp("kernels", key)
+
+
 def setup() -> None:
     t0 = time.monotonic()
     # One set-up at a time: two concurrent colcon builds of one workspace corrupt each other.
@@ -240,6 +256,7 @@ def setup() -> None:
             say(f"repaired build-machine paths in {n} CMake export files of the ROS wheels")
     ensure_ros2_command(system)
     ensure_build(env, system)
+    ensure_kernels()
     say(f"ready ({time.monotonic() - t0:.1f} s); for a shell of your own: source env.sh")
 
 
