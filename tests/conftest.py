@@ -24,6 +24,7 @@ from rclpy.qos import QoSProfile
 from lff_common.processes import ManagedProcess, ProcessGroup, ros2_run
 from lff_common.ros.calls import PeerError, call, node_identity
 from lff_common.ros.goals import GoalSender
+from lff_common.ros.startup import spin_in_thread
 from lff_msgs.action import RunSession
 
 LOG_TAIL_BYTES = 30_000
@@ -66,8 +67,8 @@ class RosHarness:
         # when several subscriptions have messages at once, which stalls a lockstep loop.
         self.executor = SingleThreadedExecutor()
         self.executor.add_node(self.node)
-        self._thread = threading.Thread(target=self.executor.spin, daemon=True)
-        self._thread.start()
+        # rclpy's own spin ends on an entity destroyed by a test while it waits (see spin)
+        self._thread = spin_in_thread(self.executor, "lff_test_harness")
 
     def shutdown(self) -> None:
         self.executor.shutdown()

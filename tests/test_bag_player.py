@@ -22,6 +22,7 @@ from lff_common.bags import (DEMO_INFO_TOPIC, FLOAT64_MULTI_ARRAY_TYPE, JOINT_ST
                             QOS_LATCHED, QOS_RELIABLE, QOS_SENSOR_DATA, BagRecorder,
                             DemoInfoData, JointStates, float64_multi_array_message,
                             write_demo_bag)
+from lff_common.ros.startup import spin_in_thread
 from lff_teach.playback import load_playlist, publisher_qos
 
 RATE_HZ = 200.0
@@ -79,8 +80,7 @@ def listen(ros):
     node = Node(f"player_listener_{os.getpid()}_{next(_names)}")
     executor = SingleThreadedExecutor()
     executor.add_node(node)
-    thread = threading.Thread(target=executor.spin, daemon=True)
-    thread.start()
+    thread = spin_in_thread(executor)
 
     def subscribe(msg_type, topic, qos=RELIABLE):
         return Listener(node, msg_type, topic, qos)

@@ -10,6 +10,7 @@ from rclpy.node import Node
 from lff_msgs.action import RunSession
 from lff_common.ros.goals import GoalSender
 from lff_common.ros.spinning import on_executor
+from lff_common.ros.startup import spin_in_thread
 
 NAME = "/goal_test/run_session"
 
@@ -57,8 +58,7 @@ def server(ros):
 
     action = ActionServer(node, RunSession, NAME, execute_callback=execute,
                           goal_callback=on_goal, callback_group=ReentrantCallbackGroup())
-    thread = threading.Thread(target=executor.spin, daemon=True)
-    thread.start()
+    thread = spin_in_thread(executor)
     yield action, runs, release
     release.set()
     executor.shutdown()

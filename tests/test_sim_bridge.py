@@ -32,6 +32,7 @@ from lff_sim_bridge import task as task_module
 from lff_sim_bridge.bridge import Phase, SimBridge
 from lff_common import interfaces
 from lff_common.ros.qos import profile
+from lff_common.ros.startup import spin_in_thread
 from lff_sim_bridge.config import PARAMETERS
 from lff_sim_bridge.robot import load_robot
 from lff_sim_bridge.task import Outcome, Task, register_task
@@ -97,8 +98,7 @@ class SimClient:
         self.node = Node(f"{name}_test")
         self._executor = SingleThreadedExecutor()
         self._executor.add_node(self.node)
-        self._spinner = threading.Thread(target=self._executor.spin, daemon=True)
-        self._spinner.start()
+        self._spinner = spin_in_thread(self._executor)
         self.states = Arrivals()
         sub = self.node.create_subscription(JointState, f"/{name}/joint_states", self.states, 100)
         self.commands = self.node.create_publisher(Float64MultiArray, f"/{name}/commands", 10)

@@ -10,6 +10,7 @@ from rclpy.qos import qos_profile_sensor_data
 from std_msgs.msg import Float64
 from std_srvs.srv import Trigger
 
+from lff_common.ros.startup import spin_in_thread
 from lff_common.ros.stream_loop import StreamLoop
 
 TIMEOUT = 30.0  # [s] discovery on a loaded machine
@@ -71,7 +72,7 @@ def test_requests_are_answered_in_the_loop_after_the_messages_waiting(contexts):
     client = peer.create_client(Trigger, "/stream_loop_test/ask")
     executor = SingleThreadedExecutor(context=contexts[1])
     executor.add_node(peer)
-    threading.Thread(target=executor.spin, daemon=True).start()
+    spin_in_thread(executor)
     wait_until(lambda: publisher.get_subscription_count() >= 1, "the loop's subscription")
     wait_until(client.service_is_ready, "the loop's service")
     for value in (1.0, 2.0, 3.0):

@@ -11,7 +11,7 @@ import threading
 from typing import Callable, TypeVar
 
 import rclpy
-from rclpy.exceptions import ParameterException
+from rclpy.exceptions import InvalidHandle, ParameterException
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
 from rclpy.logging import get_logger
 from rclpy.node import Node
@@ -42,11 +42,21 @@ def start_node(name: str, make_node: Callable[[], _N]) -> _N | None:
 
 
 def spin(executor: Executor) -> None:
-    """Spin until the executor or the context shuts down (Ctrl-C shuts the context)."""
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+    """Spin until the executor or the context shuts down (Ctrl-C shuts the context).
+
+    An entity that another thread destroys while the executor builds its wait set raises
+    ``InvalidHandle`` in the executor (rclpy of Jazzy, ros2/rclpy#1284: the executor lists the
+    node's waitables before it takes them). Out of ``Executor.spin`` that ends the spinning
+    thread, and the node never runs a callback again. The entity is gone from the node by the
+    next round, so the spin goes on instead."""
+    while True:
+        try:
+            executor.spin()
+            return
+        except InvalidHandle:
+            continue
+        except (KeyboardInterrupt, ExternalShutdownException):
+            return
 
 
 def spin_in_thread(executor: Executor, name: str = "spin") -> threading.Thread:

@@ -44,7 +44,7 @@ from typing import Any, Callable
 import rclpy
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.subscription import Subscription
@@ -60,7 +60,7 @@ from lff_common import interfaces
 from lff_common.outcome import ExitCode
 from lff_common.ros.parameters import declare_parameters
 from lff_common.ros.qos import profile, recording_qos
-from lff_common.ros.startup import start_node
+from lff_common.ros.startup import spin, start_node
 from lff_teach.config import TEACH
 from lff_teach.teach_prompt import HELP, PROMPT, parse_command
 from lff_teach.teach_session import NAO_ARM_JOINTS, Reply, TeachSession
@@ -320,9 +320,7 @@ def main(args: list[str] | None = None) -> int:
     if node.interactive:
         threading.Thread(target=run_prompt, args=(node,), daemon=True).start()
     try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        spin(executor)
     finally:
         if node.session.recording:
             # Ctrl-C ends a take like a stop: the demonstration is closed and kept.
