@@ -1,6 +1,7 @@
 """The learner node over DDS, started through `ros2 run`: fit from bags, queries that equal the
 library's, streaming, updates, checkpoints and resume, and every bad input of the issue."""
 import math
+import os
 import threading
 import time
 from pathlib import Path
@@ -86,6 +87,24 @@ def query(ros, srv, position, previous=()):
                                                         previous=list(previous)))
 
 
+def scheduling(pid):
+    """(thread id: (policy, priority)) of process ``pid``'s threads, and the same for the
+    threads of its child processes (the fit's worker)."""
+    def policies(process):
+        out = {}
+        for tid in map(int, os.listdir(f"/proc/{process}/task")):
+            try:
+                out[tid] = (os.sched_getscheduler(tid), os.sched_getparam(tid).sched_priority)
+            except ProcessLookupError:  # ended meanwhile
+                pass
+        return out
+    threads, workers = policies(pid), {}
+    for tid in threads:  # each thread lists the children it started
+        for child in Path(f"/proc/{pid}/task/{tid}/children").read_text().split():
+            workers.update(policies(int(child)))
+    return threads, workers
+
+
 def stream_endpoints(ros):
     """The learner's stream seen from outside: its commands, its trial summaries and a
     /joint_states publisher, each matched with the learner."""
@@ -145,6 +164,16 @@ def test_streaming_one_command_per_state_in_joint_order(ros, launch, tmp_path, d
     log = srv["process"].log_text()
     assert "stream thread: SCHED_FIFO priority 10" in log or "not set" in log, log
     assert fit(ros, srv, demo_bags).ok
+    threads, worker = scheduling(srv["process"].pid)
+    assert worker and all(p == (os.SCHED_OTHER, 0) for p in worker.values()), worker
+    main = threads.pop(srv["process"].pid)
+    if "not set" in log:
+        assert main == (os.SCHED_OTHER, 0)
+    else:
+        # the stream's thread and the middleware's at the priority; the services' at normal
+        raised = {t for t, p in threads.items() if p == (os.SCHED_FIFO, 10)}
+        assert main == (os.SCHED_FIFO, 10) and raised, threads
+        assert any(p == (os.SCHED_OTHER, 0) for p in threads.values()), threads
     commands, summaries, states = stream_endpoints(ros)
     policy = library_model(demo_bags).policy()
     assert ros.call(srv["start"], Trigger.Request()).success

@@ -86,7 +86,7 @@
     # end a trial's stream by the min_speed / settle_time / 1.5 x rule; false: stream until
     # ~/stop_trial (an outside controller decides)
     auto_stop: true
-    # SCHED_FIFO priority of the stream's thread, so a state is answered ahead of every normal-
-    # priority thread on the machine (needs CAP_SYS_NICE or an rtprio limit; refused: a warning and
-    # normal priority); 0: normal priority
+    # SCHED_FIFO priority of the stream's thread and of the middleware's threads that receive its
+    # states, so a state is answered ahead of every normal-priority thread on the machine (needs
+    # CAP_SYS_NICE or an rtprio limit; refused: a warning and normal priority); 0: normal priority
     stream_priority: 0

@@ -109,8 +109,9 @@ LEARNER = params.ParameterTable(interfaces.LEARNER_NODE, [
                   minimum=0.0),
     params.flag("auto_stop", True, "end a trial's stream by the min_speed / settle_time / "
                 "1.5 x rule; false: stream until ~/stop_trial (an outside controller decides)"),
-    params.integer("stream_priority", 0, "SCHED_FIFO priority of the stream's thread, so a "
-                   "state is answered ahead of every normal-priority thread on the machine "
+    params.integer("stream_priority", 0, "SCHED_FIFO priority of the stream's thread and "
+                   "of the middleware's threads that receive its states, so a state is "
+                   "answered ahead of every normal-priority thread on the machine "
                    "(needs CAP_SYS_NICE or an rtprio limit; refused: a warning and normal "
                    "priority); 0: normal priority", minimum=0, maximum=99),
 ], rules=[_k_range])

@@ -27,14 +27,16 @@ starting and stopping trials in the other; the work of a fit or an update runs i
 process, so that its seconds of EM never hold the interpreter's lock the stream needs.
 The interpreter hands its lock between threads every 0.5 ms (instead of 5 ms), which bounds
 what the services' threads can delay a command by. ``stream_priority`` > 0 runs the
-stream's thread (states and queries) alone under SCHED_FIFO (:mod:`lff_common.realtime`; the
-other services' threads and the worker keep normal priority).
+stream's thread (states and queries) under SCHED_FIFO, and with it the middleware's threads
+that receive the states and wake it (:func:`lff_common.realtime.set_stream_priority`); the
+other services' threads and the worker keep normal priority.
 """
 from __future__ import annotations
 
 import sys
 import time
 from array import array
+from functools import partial
 from typing import Callable
 
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
@@ -48,7 +50,7 @@ from lff_common import interfaces
 from lff_common.ros.parameters import declare_parameters
 from lff_common.ros.qos import profile
 from lff_common.ros.startup import run_node, spin_in_thread
-from lff_common.realtime import set_thread_priority
+from lff_common.realtime import native_threads, set_stream_priority
 from lff_common.ros.stream_loop import StreamLoop
 from lff_common.worker import Worker
 from lff_learner import kernels
@@ -255,12 +257,19 @@ class LearnerNode(Node):
                 f"command sent ({stream.skipped} skipped so far)")
 
 
-def _spin(node: LearnerNode) -> None:
+def _spin(node: LearnerNode, threads_before: set[int]) -> None:
+    """Serve the stream in this thread and the other services in two others.
+
+    ``threads_before``: :func:`lff_common.realtime.native_threads` before the node was made;
+    the native threads that are new since are the middleware's.
+    """
+    middleware = native_threads() - threads_before
     services = MultiThreadedExecutor(num_threads=2)
     services.add_node(node)
     thread = spin_in_thread(services, "learner_services")
-    # After the services' thread has started: only the stream's thread runs at that priority.
-    done, scheduling = set_thread_priority(node.stream_priority)
+    # After the services' thread has started (it and the threads it starts stay at normal
+    # priority), the stream's thread and the middleware's.
+    done, scheduling = set_stream_priority(node.stream_priority, middleware)
     if scheduling:
         (node.get_logger().info if done else node.get_logger().warning)(
             f"stream thread: {scheduling}")
@@ -278,4 +287,5 @@ def _spin(node: LearnerNode) -> None:
 
 def main(args: list[str] | None = None) -> None:
     sys.setswitchinterval(SWITCH_INTERVAL)
-    sys.exit(run_node(LEARNER.node, LearnerNode, args, spinner=_spin))
+    sys.exit(run_node(LEARNER.node, LearnerNode, args,
+                      spinner=partial(_spin, threads_before=native_threads())))
