@@ -8,6 +8,7 @@ Usage (after ``source env.sh``)::
     python bench/bench_learner_latency.py --rates 1000 --seconds 5 --no-load
     python bench/bench_learner_latency.py --priority 50    # stream, echo and pinger SCHED_FIFO
     python bench/bench_learner_latency.py --rounds 3 --seconds 5   # cases in turn, pooled
+    LFF_BENCH_LOAD=queries python bench/bench_learner_latency.py   # only the queries as load
 
 A separate process (the pinger) publishes sensor_msgs/JointState on /joint_states at the rate
 (absolute deadlines) and timestamps each std_msgs/Float64MultiArray reply on
@@ -44,8 +45,8 @@ the learner's ~/status counts them from its publisher's sequence numbers), p50 /
 Targets: no drops, learner p99 within 1.25 x the echo's p99. The machine is shared: compare
 numbers from the same run, and with ``--rounds`` the cases take turns, so that a busier minute
 of the host falls on all of them rather than on whichever case ran in it. ``--priority N`` runs
-the learner's stream thread (its ``stream_priority``), the echo's thread and the pinger (the robot
-driver's side) under SCHED_FIFO N (:mod:`lff_common.realtime`; where that is refused, each says
+the learner's stream thread and its middleware's threads (its ``stream_priority``), the echo's
+likewise and the pinger (the robot driver's side) under SCHED_FIFO N (:mod:`lff_common.realtime`; where that is refused, each says
 so and runs at normal priority).
 """
 from __future__ import annotations
@@ -75,12 +76,21 @@ REPLY_QUEUE = 2000
 """The pinger's queue of replies: 2 s at 1 kHz."""
 
 
+def load_kinds() -> list[str]:
+    """What the load runs: ``LFF_BENCH_LOAD`` (``fit``, ``queries`` or both, comma-separated;
+    default both), for a breakdown of what the load costs the stream."""
+    return os.environ.get("LFF_BENCH_LOAD", "fit,queries").split(",")
+
+
 # -- the two node processes of the benchmark ----------------------------------------------------
 
 def run_echo(priority: int) -> None:
     """The floor: copy each JointState's positions to a Float64MultiArray at once (its thread
-    under SCHED_FIFO ``priority`` when > 0, as the learner's stream is given; its start-up heap
-    out of the collector, as the learner's)."""
+    and the middleware's under SCHED_FIFO ``priority`` when > 0, as the learner's stream is
+    given; its start-up heap out of the collector, as the learner's)."""
+    from lff_common.realtime import native_threads, set_stream_priority
+
+    before = native_threads()
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rclpy.qos import qos_profile_sensor_data
@@ -101,9 +111,7 @@ def run_echo(priority: int) -> None:
     # as every node program of the project does (lff_common.ros.startup.start_node): a full
     # collection of this heap took 5.5 ms, which the learner does not pay either
     gc.freeze()
-    from lff_common.realtime import set_thread_priority
-
-    scheduling = set_thread_priority(priority)[1]
+    scheduling = set_stream_priority(priority, native_threads() - before)[1]
     if scheduling:
         print(f"echo thread: {scheduling}", flush=True)
     try:
@@ -246,7 +254,7 @@ def run_load(bags: list[str], seconds: float, state: list[float]) -> None:
                 raise SystemExit(f"the load's query was refused: {reply.message}")
             time.sleep(0.01)
 
-    kinds = os.environ.get("LFF_BENCH_LOAD", "fit,queries").split(",")  # for a breakdown
+    kinds = load_kinds()
     threads = ([threading.Thread(target=long_fit, daemon=True)] if "fit" in kinds else []) + \
         [threading.Thread(target=queries, args=(k,), daemon=True) for k in range(2)
          if "queries" in kinds]
@@ -266,10 +274,11 @@ MATCH_WINDOW = 500
 """How many states after the last matched one a reply may answer."""
 
 
-def round_trips(result: dict, matcher: "ReplyMatcher | None") -> tuple[np.ndarray, int, int]:
-    """Round trips [ms], the number of states sent without a reply, and the number the pinger
-    did not send (it was late for them); ``matcher`` None: the echo, whose replies return the
-    sequence number first."""
+def round_trips(result: dict, matcher: "ReplyMatcher | None"
+                ) -> tuple[np.ndarray, np.ndarray, int]:
+    """Round trips [ms], the indices of the states sent without a reply, and the number the
+    pinger did not send (it was late for them); ``matcher`` None: the echo, whose replies
+    return the sequence number first."""
     sent = np.asarray(result["sent"])
     late = np.asarray(result["late"], dtype=bool)
     arrival = np.array([t for t, _ in result["replies"]])
@@ -282,7 +291,19 @@ def round_trips(result: dict, matcher: "ReplyMatcher | None") -> tuple[np.ndarra
                         for (_, v), last in zip(result["replies"], latest)], dtype=int)
     ok = (seq >= 0) & (seq < len(sent))
     rtt = (arrival[ok] - sent[seq[ok]]) * 1e3
-    return rtt, int((~late).sum()) - len(np.unique(seq[ok])), int(late.sum())
+    answered = np.zeros(len(sent), dtype=bool)
+    answered[seq[ok]] = True
+    return rtt, np.flatnonzero(~late & ~answered), int(late.sum())
+
+
+def runs(indices: np.ndarray) -> str:
+    """Consecutive indices as ranges, the first five: "0-160, 2400"."""
+    if not len(indices):
+        return ""
+    breaks = np.flatnonzero(np.diff(indices) > 1)
+    starts, ends = indices[np.r_[0, breaks + 1]], indices[np.r_[breaks, len(indices) - 1]]
+    text = [f"{a}" if a == b else f"{a}-{b}" for a, b in zip(starts[:5], ends[:5])]
+    return ", ".join(text) + (f" and {len(starts) - 5} more runs" if len(starts) > 5 else "")
 
 
 class ReplyMatcher:
@@ -416,14 +437,17 @@ def measure(case: str, group, workdir: Path, seconds: float, rate: float, joints
         raise SystemExit(f"{case}: the pinger wrote no result:\n{pinger.log_text()}")
     result = json.loads(result_file.read_text())
     matcher = None if learner_params is None else ReplyMatcher(learner_params, joints, states)
-    rtt, drops, late = round_trips(result, matcher)
+    rtt, unanswered, late = round_trips(result, matcher)
+    if len(unanswered):
+        print(f"{case}: states without a reply: {runs(unanswered)} (of {len(result['sent'])})",
+              flush=True)
     if matcher is not None and matcher.approximate:
         print(f"{case}: {matcher.approximate} of {len(rtt)} replies matched to the closest "
               "command (a lost reply changed the learner's warm start)", flush=True)
     if late:
         print(f"{case}: the pinger stalled past {late} states' periods and did not send them",
               flush=True)
-    return rtt, drops, result.get("learner_dropped")
+    return rtt, len(unanswered), result.get("learner_dropped")
 
 
 def main() -> None:
@@ -479,8 +503,11 @@ def main() -> None:
                  ("learner D=1", d1_joints, d1_states, d1_params, load),
                  ("learner D=7", d7_joints, d7_states, {**fixed_k, "demo_bags": wam_bags}, load)]
         rounds = f" x {args.rounds} rounds in turn" if args.rounds > 1 else ""
-        beside = ("a long fit and two query clients beside the learner (and beside the loaded "
-                  "echo)" if load else "no load")
+        kinds = load_kinds()
+        what = " and ".join(w for k, w in (("fit", "a long fit"), ("queries", "two query clients"))
+                            if k in kinds)
+        beside = (f"{what} beside the learner (and beside the loaded echo)" if load
+                  else "no load")
         print(f"{args.seconds:g} s of /joint_states per case{rounds}; round trip to the command "
               f"reply [ms]; {beside}")
         print(f"{'rate':>6} {'case':<14}{'replies':>9}{'drops':>7}{'counted':>9}{'p50':>8}"
