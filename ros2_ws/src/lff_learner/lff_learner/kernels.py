@@ -1,7 +1,8 @@
 """Compiled kernels of a velocity query: Gaussian conditioning and mixture moments (GMR), eps
 from the conditional variance, the donut's radii and log profile, the donut mixture's
 log-density and gradient, batched BFGS and gradient ascent, a whole warm-started step of the DMM
-policy in one call, and the envelope's checks of a state and a velocity (numba, cached on disk).
+policy in one call and a trajectory's first search (Multi-way starts, Start Check, the ascent) in
+another, and the envelope's checks of a state and a velocity (numba, cached on disk).
 
 Why compiled: a warm-started query of the DMM policy conditions the mixture, evaluates the DMM
 a few times and runs a few optimiser iterations, on arrays of 1-7 numbers. In numpy each of
@@ -46,6 +47,9 @@ _ARMIJO = 1e-4
 _MAX_BACKTRACKS = 30
 # Skip the BFGS update unless s^T y > this * |y|^2 (the curvature condition with a margin).
 _CURVATURE_MARGIN = 1e-12
+# Multi-way search skips components whose peak (weight / sqrt|S~|) is below 1e-3 of the
+# highest: their donut is buried under the others and would only cost a start.
+MULTIWAY_LOG_MIN_PEAK = math.log(1e-3)
 
 
 @njit(cache=True)
@@ -471,6 +475,75 @@ def dmm_step(field: tuple, family: tuple, settings: tuple, state: np.ndarray,
             mean * velocity_scale + velocity_mean, eps, iterations, final)
 
 
+@njit(cache=True)
+def dmm_ascend(params: tuple, means: np.ndarray, spread: np.ndarray, reach: float,
+               settings: tuple, starts: np.ndarray, multiway: bool, start_check: bool,
+               fresh: bool, warm_metric: np.ndarray) -> tuple:
+    """The DMM's search from chosen starts at one state, as one compiled call: Multi-way
+    starts, Start Check, then BFGS or gradient ascent from every start (policy.py's module
+    notes).
+
+    Parameters
+    ----------
+    params : the objective's at the state (:func:`dmm_query`)
+    means, spread : (K, D) conditional means and (D, D) sum_k rho~_k S~_k, standardised
+    reach : how far (in the spread's largest standard deviation) Start Check moves a start
+        off a flat spot: max(lambda, 1), lambda the donut's width
+    settings : as for :func:`dmm_step`
+    starts : (S, D) standardised; the first is warm (its metric ``warm_metric`` (D, D), and
+        Start Check leaves it) unless ``fresh``
+    multiway : add the conditional means of the components whose peak (weight / sqrt|S~|,
+        ``params[0]``) is within :data:`MULTIWAY_LOG_MIN_PEAK` of the highest
+    start_check : add two starts along the spread's main axis, +- reach sigma, for every
+        start where the gradient promises no gain (fresh searches, or several starts)
+
+    Returns
+    -------
+    tuple
+        the starts ascended (S', D), where they ended (S', D), the objective (S',) and its
+        gradient (S', D) there, the iterations, and each start's final metric (S', D, D)
+    """
+    optimizer, metric_scale, ftol, max_iter, step = settings[2:]
+    n_dims = starts.shape[1]
+    metric = metric_scale * spread if optimizer == 0 else spread.copy()
+    if multiway:
+        peaks = params[0]
+        floor = peaks.max() + MULTIWAY_LOG_MIN_PEAK
+        keep = np.flatnonzero(peaks >= floor)
+        x = np.empty((starts.shape[0] + keep.size, n_dims))
+        x[:starts.shape[0]] = starts
+        x[starts.shape[0]:] = means[keep]
+    else:
+        x = starts.copy()
+    value, gradient = dmm_log_density_and_grad(x, params)
+    if start_check and (fresh or x.shape[0] > 1):
+        flat = 0.5 * (gradient * (gradient @ metric)).sum(1) <= ftol
+        if not fresh:
+            flat[0] = False  # the warm start continues the previous maximum: keep it
+        n_flat = int(flat.sum())
+        if n_flat:
+            variances, axes = np.linalg.eigh(spread)
+            offset = reach * math.sqrt(max(variances[-1], 0.0)) * axes[:, -1]
+            moved = np.empty((2 * n_flat, n_dims))
+            moved[:n_flat] = x[flat] + offset
+            moved[n_flat:] = x[flat] - offset
+            moved_value, moved_gradient = dmm_log_density_and_grad(moved, params)
+            x = np.concatenate((x, moved))
+            value = np.concatenate((value, moved_value))
+            gradient = np.concatenate((gradient, moved_gradient))
+    ascended = x.copy()
+    metrics = np.empty((x.shape[0], n_dims, n_dims))
+    metrics[:] = metric
+    if optimizer == 0:
+        metrics[0] = warm_metric
+        iterations = bfgs(dmm_log_density_and_grad, params, x, value, gradient, metrics, ftol,
+                          max_iter)
+    else:
+        iterations = gradient_ascent(dmm_log_density_and_grad, params, x, value, gradient,
+                                     metric, step, ftol, max_iter)
+    return ascended, x, value, gradient, iterations, metrics
+
+
 def warm_up() -> None:
     """Load (or compile) every cached kernel now, on a one-component DMM of D = 1, so that the
     first query of a control loop does not pay for it."""
@@ -496,6 +569,8 @@ def warm_up() -> None:
     field_query(field, np.zeros(1))
     dmm_query(field, family, 0, -1.0, np.zeros(1))
     for optimizer in (0, 1):
+        settings = (0, -1.0, optimizer, 2.0, 1e-4, 5, 0.1)
         for warm in (True, False):
-            dmm_step(field, family, (0, -1.0, optimizer, 2.0, 1e-4, 5, 0.1), np.zeros(1),
-                     np.zeros(1), np.ones((1, 1)), warm)
+            dmm_step(field, family, settings, np.zeros(1), np.zeros(1), np.ones((1, 1)), warm)
+        dmm_ascend(params, np.zeros((1, 1)), np.ones((1, 1)), 1.0, settings, np.zeros((1, 1)),
+                   True, True, True, np.ones((1, 1)))

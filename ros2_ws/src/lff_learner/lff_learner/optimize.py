@@ -54,11 +54,6 @@ class Maxima:
         return int(np.argmax(self.value))
 
 
-def promised_gain(gradient: np.ndarray, direction: np.ndarray) -> np.ndarray:
-    """g^T d / 2 per start (S,): the increase a step ``direction`` = H g promises."""
-    return 0.5 * (gradient * direction).sum(1)
-
-
 def _starts(x: np.ndarray, value: np.ndarray,
             gradient: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Fresh C-contiguous float64 copies, which the compiled loops update in place."""

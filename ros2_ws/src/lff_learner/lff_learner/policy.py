@@ -51,7 +51,7 @@ from .conditional import mixture_moments
 from .dmm import EXPLORATION_NORMS, DonutMixture, component_log_norms, exploration
 from .donut import GAMMA, LAMBDA_MAX, DonutFamily, donut_width
 from .gmm import GaussianMixture
-from .optimize import Maxima, bfgs_maximize, gradient_ascent, promised_gain
+from .optimize import Maxima
 from .power import N_BEST, SIGMA_FLOOR
 from .scaling import Standardizer
 from lff_common import validation
@@ -63,9 +63,6 @@ MULTIWAY = ("first", "always", "never")
 # (the 1-D peak curvature stays within 0.2..0.9 per variance for eps in [0.05, 1]): BFGS's first
 # step is then close to a Newton step.
 BFGS_METRIC_SCALE = 2.0
-# Multi-way search skips components whose peak (weight / sqrt|S~|) is below this fraction of the
-# highest: their donut is buried under the others and would only cost a start.
-_MULTIWAY_MIN_PEAK = 1e-3
 # The metric argument of a compiled step that is not warm (it is not read).
 _NO_METRIC = np.empty((0, 0))
 
@@ -446,41 +443,15 @@ class DonutPolicy:
     def _ascend(self, query: "_Query", starts: np.ndarray, multiway: bool, fresh: bool,
                 warm_metric: np.ndarray) -> tuple[np.ndarray, Maxima]:
         """Ascend from ``starts`` (S, D) standardised, the first of them warm unless ``fresh``;
-        returns every start ascended (after Multi-way and Start Check) and the maxima."""
-        options, dmm, metric = self.options, query.dmm, query.metric
-        if multiway:
-            peaks = dmm.log_weights
-            keep = peaks >= peaks.max() + np.log(_MULTIWAY_MIN_PEAK)
-            starts = np.concatenate([starts, query.conditional.means[keep]])
-        value, gradient = dmm.log_density_and_grad(starts)
-        if options.start_check and (fresh or len(starts) > 1):
-            starts, value, gradient = self._start_check(dmm, starts, value, gradient, fresh,
-                                                        metric, query.conditional.spread)
-        if options.optimizer == "bfgs":
-            metrics = np.empty(starts.shape + starts.shape[1:])
-            metrics[...] = metric
-            metrics[0] = warm_metric
-            return starts, bfgs_maximize(*dmm.objective, starts, value, gradient, metrics,
-                                         ftol=options.ftol, max_iter=options.max_iter)
-        return starts, gradient_ascent(*dmm.objective, starts, value, gradient, metric,
-                                       step=options.learning_rate, ftol=options.ftol,
-                                       max_iter=options.max_iter)
-
-    def _start_check(self, dmm: DonutMixture, starts: np.ndarray, value: np.ndarray,
-                     gradient: np.ndarray, fresh: bool, metric: np.ndarray,
-                     spread: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        flat = promised_gain(gradient, gradient @ metric) <= self.options.ftol
-        if not fresh:
-            flat[0] = False  # the warm start continues the previous maximum: keep it
-        if not flat.any():
-            return starts, value, gradient
-        variances, axes = np.linalg.eigh(spread)
-        reach = max(donut_width(self.field.n_dims, dmm.r_a, dmm.r_b, self.options.gamma), 1.0)
-        offset = reach * np.sqrt(max(variances[-1], 0.0)) * axes[:, -1]
-        moved = np.concatenate([starts[flat] + offset, starts[flat] - offset])
-        moved_value, moved_gradient = dmm.log_density_and_grad(moved)
-        return (np.concatenate([starts, moved]), np.concatenate([value, moved_value]),
-                np.concatenate([gradient, moved_gradient]))
+        returns every start ascended (after Multi-way and Start Check) and the maxima, in one
+        compiled call (:func:`kernels.dmm_ascend`)."""
+        dmm, conditional = query.dmm, query.conditional
+        reach = max(donut_width(self.field.n_dims, dmm.r_a, dmm.r_b, self._options.gamma), 1.0)
+        ascended, x, value, gradient, iterations, metrics = kernels.dmm_ascend(
+            dmm.objective[1], conditional.means, conditional.spread, reach, self._settings,
+            kernels.as_array(starts), multiway, self._options.start_check, fresh,
+            kernels.as_array(warm_metric))
+        return ascended, Maxima(x, value, gradient, int(iterations), metrics)
 
 
 class BalancedMeanPolicy:

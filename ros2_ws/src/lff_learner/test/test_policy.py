@@ -7,7 +7,9 @@ import pytest
 from scipy.stats import multivariate_normal, norm
 
 from lff_learner.dmm import DonutMixture, exploration
+from lff_learner.donut import donut_width
 from lff_learner.gmm import GaussianMixture
+from lff_learner.optimize import bfgs_maximize, gradient_ascent
 from lff_learner.policy import (BalancedMeanPolicy, DonutPolicy, MeanPolicy, PolicyInfo,
                                 PolicyOptions, VelocityField)
 from lff_learner.scaling import Standardizer
@@ -296,6 +298,70 @@ def test_the_one_call_warm_step_is_the_general_search_from_the_same_start(n_dims
         assert np.array_equal(previous, expected)
         assert info.iterations == found.iterations
         assert info.exploration == query.eps
+
+
+def numpy_search(policy, state, starts, multiway, fresh, warm_metric):
+    """Multi-way starts, Start Check and the batched optimisers of lff_learner.optimize, on
+    the DMM's own objective, step by step in numpy: what the one compiled search must do."""
+    query = policy._query(state)
+    dmm, q, o = query.dmm, query.conditional, policy.options
+    if multiway:
+        peaks = dmm.log_weights
+        starts = np.concatenate([starts, q.means[peaks >= peaks.max() + np.log(1e-3)]])
+    value, gradient = dmm.log_density_and_grad(starts)
+    if o.start_check and (fresh or len(starts) > 1):
+        flat = 0.5 * (gradient * (gradient @ query.metric)).sum(1) <= o.ftol
+        flat[0] &= fresh
+        if flat.any():
+            variances, axes = np.linalg.eigh(q.spread)
+            reach = max(donut_width(len(state), dmm.r_a, dmm.r_b, o.gamma), 1.0)
+            offset = reach * math.sqrt(max(variances[-1], 0.0)) * axes[:, -1]
+            moved = np.concatenate([starts[flat] + offset, starts[flat] - offset])
+            moved_value, moved_gradient = dmm.log_density_and_grad(moved)
+            starts = np.concatenate([starts, moved])
+            value = np.concatenate([value, moved_value])
+            gradient = np.concatenate([gradient, moved_gradient])
+    if o.optimizer == "bfgs":
+        metrics = np.empty(starts.shape + starts.shape[1:])
+        metrics[...] = query.metric
+        metrics[0] = warm_metric
+        return starts, bfgs_maximize(*dmm.objective, starts, value, gradient, metrics,
+                                     ftol=o.ftol, max_iter=o.max_iter)
+    return starts, gradient_ascent(*dmm.objective, starts, value, gradient, query.metric,
+                                   step=o.learning_rate, ftol=o.ftol, max_iter=o.max_iter)
+
+
+@pytest.mark.parametrize("optimizer", ["bfgs", "gradient"])
+@pytest.mark.parametrize("n_dims", [1, 3])
+@pytest.mark.parametrize("multiway, fresh", [(True, True), (False, True), (True, False)])
+def test_the_compiled_search_is_multiway_and_start_check_written_out(n_dims, optimizer,
+                                                                    multiway, fresh):
+    """A trajectory's first step (and DonutPolicy.maximize) is one compiled search; step by
+    step in numpy, from the same starts, it must end at the same points. The starts include
+    components' conditional means, donut centres where the gradient is flat (Start Check)."""
+    rng = np.random.default_rng(10 * n_dims + multiway)
+    d = 2 * n_dims
+    factors = 0.3 * rng.normal(size=(4, d, d))
+    field = VelocityField(GaussianMixture.from_parameters(
+        np.full(4, 0.25), 3.0 * rng.normal(size=(4, d)), factors @ np.swapaxes(factors, 1, 2)
+        + 0.1 * np.eye(d)), Standardizer.from_parameters(np.zeros(d), np.ones(d)))
+    policy = DonutPolicy(field, PolicyOptions(optimizer=optimizer))
+    state = np.zeros(n_dims)
+    query = policy._query(state)
+    starts = np.concatenate([query.conditional.means[:2], rng.normal(size=(2, n_dims))])
+    warm_metric = query.metric if fresh else 0.5 * query.metric
+    expected_starts, expected = numpy_search(policy, state, starts, multiway, fresh,
+                                             warm_metric)
+    ascended, found = policy._ascend(query, starts, multiway, fresh, warm_metric)
+    peaks = query.dmm.log_weights
+    kept = int((peaks >= peaks.max() + np.log(1e-3)).sum()) if multiway else 0
+    assert len(ascended) > len(starts) + kept  # Start Check moved some starts
+    np.testing.assert_allclose(ascended, expected_starts, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(found.x, expected.x, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(found.value, expected.value, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(found.inverse_hessian, expected.inverse_hessian, rtol=1e-9,
+                               atol=1e-9)
+    assert found.iterations == expected.iterations and found.best() == expected.best()
 
 
 def test_an_answer_changed_by_the_caller_is_taken_as_given():
