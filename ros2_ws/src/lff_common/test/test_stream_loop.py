@@ -6,12 +6,12 @@ import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
-from rclpy.qos import qos_profile_sensor_data
+from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from std_msgs.msg import Float64
 from std_srvs.srv import Trigger
 
 from lff_common.ros.startup import spin_in_thread
-from lff_common.ros.stream_loop import StreamLoop
+from lff_common.ros.stream_loop import RequestSlot, StreamLoop
 
 TIMEOUT = 30.0  # [s] discovery on a loaded machine
 
@@ -95,5 +95,83 @@ def test_requests_are_answered_in_the_loop_after_the_messages_waiting(contexts):
     # lock, and what was there before the request went first
     assert {thread for _, thread, _ in taken} == {seen["thread"]} == {spinner.ident}
     assert seen["taken before"] >= 1
+    loop.destroy()
+    executor.shutdown()
+
+
+MS = 1_000_000  # [ns]
+
+
+def test_a_request_is_answered_at_once_unless_it_would_be_in_front_of_the_next_message():
+    slot = RequestSlot()
+    assert slot.deadline(5 * MS) is None                 # no stream yet
+    for k in range(5):
+        slot.messages(k * 2 * MS)                        # 500 Hz, the last at 8 ms
+    assert slot.deadline(8 * MS + MS // 2) is None       # nothing known to take long
+    slot.answered(1_800_000)                             # an answer took 1.8 ms
+    assert slot.deadline(8 * MS + MS // 10) is None      # done by 9.9 ms, before 10 ms
+    assert slot.deadline(8 * MS + MS // 2) == 11 * MS    # wait for the next one, or 1.5 periods
+    assert slot.deadline(12 * MS) is None                # the stream stopped
+    slot.answered(100_000)                               # the longest recent one decays
+    assert slot.busy == pytest.approx(0.95 * 1_800_000)
+
+
+def test_a_slow_stream_does_not_hold_requests():
+    slot = RequestSlot()
+    slot.messages(0)
+    slot.messages(100 * MS)                              # 10 Hz
+    slot.answered(50 * MS)
+    assert slot.deadline(101 * MS) is None
+
+
+def test_requests_beside_a_steady_stream_are_all_answered_and_every_message_taken(contexts,
+                                                                                monkeypatch):
+    held = []
+    deadline = RequestSlot.deadline
+
+    def spied(self, now):
+        held.append(deadline(self, now))
+        return held[-1]
+    monkeypatch.setattr(RequestSlot, "deadline", spied)
+    node = rclpy.create_node("stream_loop_steady", context=contexts[0],
+                             start_parameter_services=False)
+    peer = rclpy.create_node("stream_loop_steady_peer", context=contexts[1],
+                             start_parameter_services=False)
+    taken = []
+
+    def on_request(request, response):
+        time.sleep(0.004)  # longer than most gaps between messages: many requests are held
+        response.success = True
+        return response
+
+    loop = StreamLoop(node, Float64, "/stream_loop_steady/values",
+                      QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE),
+                      lambda msg, info: taken.append(msg.data))
+    loop.add_service(Trigger, "/stream_loop_steady/ask", on_request)
+    publisher = peer.create_publisher(Float64, "/stream_loop_steady/values",
+                                      QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+    client = peer.create_client(Trigger, "/stream_loop_steady/ask")
+    executor = SingleThreadedExecutor(context=contexts[1])
+    executor.add_node(peer)
+    spin_in_thread(executor)
+    wait_until(lambda: publisher.get_subscription_count() >= 1, "the loop's subscription")
+    wait_until(client.service_is_ready, "the loop's service")
+    spinner = threading.Thread(target=loop.spin)
+    spinner.start()
+    futures = []
+    for k in range(200):  # 200 Hz for 1 s, a request between every fourth message and the next
+        publisher.publish(Float64(data=float(k)))
+        time.sleep(0.0025)
+        if k % 4 == 1:
+            futures.append(client.call_async(Trigger.Request()))
+        time.sleep(0.0025)
+    wait_until(lambda: all(f.done() for f in futures), "every answer")
+    wait_until(lambda: len(taken) == 200, "every message")
+    loop.stop()
+    spinner.join(TIMEOUT)
+    assert not spinner.is_alive()
+    assert all(f.result().success for f in futures)
+    assert taken == [float(k) for k in range(200)]
+    assert any(h is not None for h in held), "no request was held for the next message"
     loop.destroy()
     executor.shutdown()

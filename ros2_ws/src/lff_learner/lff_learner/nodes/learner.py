@@ -20,7 +20,9 @@ Threads and processes: the 500 Hz stream has a node of its own (``_learner_strea
 its underscore) served in the main thread by a lean wait loop instead of an executor
 (:class:`lff_common.ros.stream_loop.StreamLoop`: rclpy's executors spend more per message
 than the stream's own work at 1 kHz). ``~/query_velocity`` is that node's too, under the
-learner's name, and is answered in the same loop between states: a query computing in another
+learner's name, and is answered in the same loop between states (after the next state when
+it would otherwise still be computing when that state is due:
+:class:`lff_common.ros.stream_loop.RequestSlot`): a query computing in another
 thread would make each state wait for the interpreter's lock. The other services run on the
 ``learner`` node in two other threads, fits and updates in one (they take up to seconds) and
 starting and stopping trials in the other; the work of a fit or an update runs in a worker
