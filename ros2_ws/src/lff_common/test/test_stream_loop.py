@@ -49,11 +49,26 @@ def both_ready(loop: StreamLoop) -> bool:
             wait_set.get_ready_entities("service"))
 
 
+def serve(contexts, name, qos, on_message, on_request):
+    """A stream loop (not spinning yet) on a node of the first context, and a peer node of the
+    second (spinning) with a publisher and a client matched with it; returns (loop, publisher,
+    client, the peer's executor)."""
+    node = rclpy.create_node(name, context=contexts[0], start_parameter_services=False)
+    peer = rclpy.create_node(f"{name}_peer", context=contexts[1],
+                             start_parameter_services=False)
+    loop = StreamLoop(node, Float64, f"/{name}/values", qos, on_message)
+    loop.add_service(Trigger, f"/{name}/ask", on_request)
+    publisher = peer.create_publisher(Float64, f"/{name}/values", qos)
+    client = peer.create_client(Trigger, f"/{name}/ask")
+    executor = SingleThreadedExecutor(context=contexts[1])
+    executor.add_node(peer)
+    spin_in_thread(executor)
+    wait_until(lambda: publisher.get_subscription_count() >= 1, "the loop's subscription")
+    wait_until(client.service_is_ready, "the loop's service")
+    return loop, publisher, client, executor
+
+
 def test_requests_are_answered_in_the_loop_after_the_messages_waiting(contexts):
-    node = rclpy.create_node("stream_loop_test", context=contexts[0],
-                             start_parameter_services=False)
-    peer = rclpy.create_node("stream_loop_peer", context=contexts[1],
-                             start_parameter_services=False)
     taken, seen = [], {}
 
     def on_message(msg, info):
@@ -64,17 +79,8 @@ def test_requests_are_answered_in_the_loop_after_the_messages_waiting(contexts):
         response.success, response.message = True, "answered"
         return response
 
-    loop = StreamLoop(node, Float64, "/stream_loop_test/values", qos_profile_sensor_data,
-                      on_message)
-    loop.add_service(Trigger, "/stream_loop_test/ask", on_request)
-    publisher = peer.create_publisher(Float64, "/stream_loop_test/values",
-                                      qos_profile_sensor_data)
-    client = peer.create_client(Trigger, "/stream_loop_test/ask")
-    executor = SingleThreadedExecutor(context=contexts[1])
-    executor.add_node(peer)
-    spin_in_thread(executor)
-    wait_until(lambda: publisher.get_subscription_count() >= 1, "the loop's subscription")
-    wait_until(client.service_is_ready, "the loop's service")
+    loop, publisher, client, executor = serve(contexts, "stream_loop_test",
+                                              qos_profile_sensor_data, on_message, on_request)
     for value in (1.0, 2.0, 3.0):
         publisher.publish(Float64(data=value))
     future = client.call_async(Trigger.Request())
@@ -133,10 +139,6 @@ def test_requests_beside_a_steady_stream_are_all_answered_and_every_message_take
         held.append(deadline(self, now))
         return held[-1]
     monkeypatch.setattr(RequestSlot, "deadline", spied)
-    node = rclpy.create_node("stream_loop_steady", context=contexts[0],
-                             start_parameter_services=False)
-    peer = rclpy.create_node("stream_loop_steady_peer", context=contexts[1],
-                             start_parameter_services=False)
     taken = []
 
     def on_request(request, response):
@@ -144,18 +146,10 @@ def test_requests_beside_a_steady_stream_are_all_answered_and_every_message_take
         response.success = True
         return response
 
-    loop = StreamLoop(node, Float64, "/stream_loop_steady/values",
-                      QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE),
-                      lambda msg, info: taken.append(msg.data))
-    loop.add_service(Trigger, "/stream_loop_steady/ask", on_request)
-    publisher = peer.create_publisher(Float64, "/stream_loop_steady/values",
-                                      QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
-    client = peer.create_client(Trigger, "/stream_loop_steady/ask")
-    executor = SingleThreadedExecutor(context=contexts[1])
-    executor.add_node(peer)
-    spin_in_thread(executor)
-    wait_until(lambda: publisher.get_subscription_count() >= 1, "the loop's subscription")
-    wait_until(client.service_is_ready, "the loop's service")
+    reliable = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+    loop, publisher, client, executor = serve(contexts, "stream_loop_steady", reliable,
+                                              lambda msg, info: taken.append(msg.data),
+                                              on_request)
     spinner = threading.Thread(target=loop.spin)
     spinner.start()
     futures = []
