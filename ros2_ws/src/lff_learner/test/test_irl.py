@@ -212,6 +212,20 @@ def test_bad_grasp_bags_are_refused_by_name_and_left_alone(grasp_bags, tmp_path)
     with pytest.raises(GraspBagError, match=r"1 of 2 bags refused:\n.*bad: .*a_x = nan is not "
                                             r"finite"):
         load_grasp_demos(nan_dir, "cuboid")
+    # an action stamped with the next state's stamp: refused naming the action and both stamps
+    shifted = copy.copy(first)
+    shifted.header = copy.deepcopy(js[1][1].header)
+    write_demo_bag(tmp_path / "shifted", JointStates(
+        names=list(js[0][1].name), stamps=[m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+                                           for _, m in js],
+        positions=[list(m.position) for _, m in js]),
+        to_data(contents.messages["/lff/demo_info"][-1][1]),
+        extra={"/lff/grasp_action": [(stamp, shifted), *actions[1:]]})
+    with pytest.raises(GraspBagError, match=r"the actions' stamps are not those of the states "
+                                            r"they answer: 1 of [0-9]+ differ, the first, "
+                                            r"action 0, stamped [0-9.]+ s for state 0 stamped "
+                                            r"[0-9.]+ s"):
+        read_grasp_bag(tmp_path / "shifted", "cuboid")
     assert read_grasp_bag(nan_dir / "good", "cuboid").success  # nothing lost
     assert len(states) > 0
 

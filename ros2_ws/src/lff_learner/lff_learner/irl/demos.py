@@ -115,8 +115,13 @@ def read_grasp_bag(path: Path | str, object: str,
     if len(stamps) != len(actions) + 1:
         raise GraspBagError(path, f"{len(stamps)} states for {len(actions)} actions: expected "
                                   "one state more than actions (truncated?)")
-    if not np.allclose(action_stamps, stamps[:-1], atol=1e-6):
-        raise GraspBagError(path, "the actions' stamps are not those of the states they answer")
+    wrong = np.flatnonzero(~np.isclose(action_stamps, stamps[:-1], rtol=0.0, atol=1e-6))
+    if wrong.size:
+        k = int(wrong[0])
+        raise GraspBagError(path, f"the actions' stamps are not those of the states they "
+                                  f"answer: {wrong.size} of {len(actions)} differ, the first, "
+                                  f"action {k}, stamped {action_stamps[k]:.9f} s for state {k} "
+                                  f"stamped {stamps[k]:.9f} s")
     kin = kinematics or Kinematics("baxter")
     full = kin.robot.home.copy()
     idx = kin.robot.indices(list(ARM + FINGERS))
