@@ -202,12 +202,16 @@ def test_bad_grasp_bags_are_refused_by_name_and_left_alone(grasp_bags, tmp_path)
     bad = copy.copy(first)  # what a broken operator interface would send
     bad.position = np.array([np.nan, 0.0, 0.0, 0.0])
     js = contents.messages["/joint_states"]
-    write_demo_bag(nan_dir / "bad", JointStates(
-        names=list(js[0][1].name), stamps=[m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
-                                           for _, m in js],
-        positions=[list(m.position) for _, m in js]),
-        to_data(contents.messages["/lff/demo_info"][-1][1]),
-        extra={"/lff/grasp_action": [(stamp, bad), *actions[1:]]})
+
+    def with_first_action(path, action):
+        """The successful bag again at ``path``, its first action replaced by ``action``."""
+        write_demo_bag(path, JointStates(
+            names=list(js[0][1].name), stamps=[m.header.stamp.sec + m.header.stamp.nanosec
+                                               * 1e-9 for _, m in js],
+            positions=[list(m.position) for _, m in js]),
+            to_data(contents.messages["/lff/demo_info"][-1][1]),
+            extra={"/lff/grasp_action": [(stamp, action), *actions[1:]]})
+    with_first_action(nan_dir / "bad", bad)
     shutil.copytree(success, nan_dir / "good")
     with pytest.raises(GraspBagError, match=r"1 of 2 bags refused:\n.*bad: .*a_x = nan is not "
                                             r"finite"):
@@ -215,12 +219,7 @@ def test_bad_grasp_bags_are_refused_by_name_and_left_alone(grasp_bags, tmp_path)
     # an action stamped with the next state's stamp: refused naming the action and both stamps
     shifted = copy.copy(first)
     shifted.header = copy.deepcopy(js[1][1].header)
-    write_demo_bag(tmp_path / "shifted", JointStates(
-        names=list(js[0][1].name), stamps=[m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
-                                           for _, m in js],
-        positions=[list(m.position) for _, m in js]),
-        to_data(contents.messages["/lff/demo_info"][-1][1]),
-        extra={"/lff/grasp_action": [(stamp, shifted), *actions[1:]]})
+    with_first_action(tmp_path / "shifted", shifted)
     with pytest.raises(GraspBagError, match=r"the actions' stamps are not those of the states "
                                             r"they answer: 1 of [0-9]+ differ, the first, "
                                             r"action 0, stamped [0-9.]+ s for state 0 stamped "
