@@ -54,3 +54,42 @@ def test_a_spin_outlives_entities_destroyed_by_another_thread():
         assert not thread.is_alive()
     finally:
         context.try_shutdown()
+
+
+REFUSING_NODE = r"""
+import rclpy
+from rclpy.exceptions import InvalidHandle
+from rclpy.node import Node
+from lff_common.ros.startup import start_node
+
+made = []
+
+
+class Refusing(Node):
+    def __init__(self):
+        super().__init__("refusing_probe")
+        made.append(self)
+        raise ValueError("parameter gain must be positive, got -1.0")
+
+
+rclpy.init()
+assert start_node("refusing_probe", Refusing) is None
+try:
+    with made[0].handle:
+        print("the half-made node is alive")
+except InvalidHandle:
+    print("the half-made node is destroyed")
+"""
+
+
+def test_a_node_that_refuses_its_parameters_is_destroyed_before_shutdown():
+    """Not left for the interpreter's finalisation, after rclpy's shutdown: a teach node that
+    refused its parameters hung there once instead of exiting."""
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-c", REFUSING_NODE], capture_output=True,
+                          text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert "the half-made node is destroyed" in done.stdout
+    assert "cannot start: parameter gain must be positive, got -1.0" in done.stderr

@@ -35,10 +35,28 @@ def start_node(name: str, make_node: Callable[[], _N]) -> _N | None:
         node = make_node()
     except (ValueError, ParameterException) as exc:
         get_logger(name).error(f"cannot start: {exc}")
+        _destroy_half_made(exc)
         rclpy.try_shutdown()
         return None
     gc.freeze()
     return node
+
+
+def _destroy_half_made(exc: BaseException) -> None:
+    """Destroy the node whose constructor raised ``exc`` (its ``self`` in the traceback), if
+    it got as far as being a node: left to the collector, its middleware entities (a DDS
+    participant and its threads) were torn down in the interpreter's finalisation, after
+    rclpy's shutdown, and a refusing node program once hung there instead of exiting."""
+    tb = exc.__traceback__
+    while tb is not None:
+        half_made = tb.tb_frame.f_locals.get("self")
+        if isinstance(half_made, Node):
+            try:
+                half_made.destroy_node()
+            except Exception:  # a constructor that failed inside Node's own: nothing to free
+                pass
+            return
+        tb = tb.tb_next
 
 
 def spin(executor: Executor) -> None:
