@@ -22,8 +22,8 @@ from other files.
 Layout of the arrays: X (S, D) points, values (S,), gradients (S, D), metrics (S, D, D), all
 float64, C-contiguous and writeable (:func:`as_array`; the callers in :mod:`lff_learner.optimize`,
 :mod:`~lff_learner.dmm`, :mod:`~lff_learner.conditional`, :mod:`~lff_learner.donut`,
-:mod:`~lff_learner.policy` and :mod:`~lff_learner.envelope` make them so: another layout or a read-only array would compile
-another specialisation at run time).
+:mod:`~lff_learner.policy` and :mod:`~lff_learner.envelope` make them so: another layout or a
+read-only array would compile another specialisation at run time).
 
 The first call of each kernel in a process loads it from the cache (tenths of a second) or, on a
 fresh install or after this file changed, compiles it (about 20 s for all; the project's set-up
@@ -442,37 +442,27 @@ def dmm_query(field: tuple, family: tuple, exploration_norm: int, fixed_eps: flo
 
 @njit(cache=True)
 def dmm_step(field: tuple, family: tuple, settings: tuple, state: np.ndarray,
-             first: np.ndarray, metric: np.ndarray,
-             warm: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, int, np.ndarray]:
+             first: np.ndarray, metric: np.ndarray
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, int, np.ndarray]:
     """One warm-started step of the DMM policy at a physical (D,) state, as one compiled call:
-    :func:`dmm_query`, then a local ascent from ``first`` (D,) (standardised).
+    :func:`dmm_query`, then :func:`dmm_ascend`'s local ascent from ``first`` (D,)
+    (standardised; no Multi-way starts, no Start Check).
 
     ``settings`` = (exploration norm, fixed eps or -1, 0 for BFGS or 1 for gradient ascent,
-    BFGS metric scale, ftol, max_iter, gradient step). BFGS starts from the metric (D, D) when
-    ``warm`` (the last step's), else from the metric scale times the components' spread;
-    gradient ascent always uses the spread. Returns the answer (standardised and physical),
-    E~ (physical), eps, the iterations and the final metric.
+    BFGS metric scale, ftol, max_iter, gradient step). ``metric``: the last step's (D, D), or
+    empty (0, 0) when the step is not warm (:func:`dmm_ascend`). Returns the answer
+    (standardised and physical), E~ (physical), eps, the iterations and the final metric.
     """
-    norm, fixed_eps, optimizer, metric_scale, ftol, max_iter, step = settings
-    query = dmm_query(field, family, norm, fixed_eps, state)
+    query = dmm_query(field, family, settings[0], settings[1], state)
     mean, spread, eps, params = query[3], query[5], query[6], query[9]
+    start = np.empty((1, first.size))
+    start[0] = first
+    _, x, _, _, iterations, metrics = dmm_ascend(params, query[2], spread, 1.0, settings,
+                                                 start, False, False, False, metric)
     velocity_mean, velocity_scale = field[8], field[9]
-    x = np.empty((1, first.size))
-    x[0] = first
-    value, gradient = dmm_log_density_and_grad(x, params)
-    if optimizer == 0:
-        H = np.empty((1, first.size, first.size))
-        H[0] = metric if warm else metric_scale * spread
-        iterations = bfgs(dmm_log_density_and_grad, params, x, value, gradient, H, ftol,
-                          max_iter)
-        final = H[0]
-    else:
-        iterations = gradient_ascent(dmm_log_density_and_grad, params, x, value, gradient,
-                                     spread, step, ftol, max_iter)
-        final = spread
     answer = x[0]
     return (answer, answer * velocity_scale + velocity_mean,
-            mean * velocity_scale + velocity_mean, eps, iterations, final)
+            mean * velocity_scale + velocity_mean, eps, iterations, metrics[0])
 
 
 @njit(cache=True)
@@ -490,12 +480,15 @@ def dmm_ascend(params: tuple, means: np.ndarray, spread: np.ndarray, reach: floa
     reach : how far (in the spread's largest standard deviation) Start Check moves a start
         off a flat spot: max(lambda, 1), lambda the donut's width
     settings : as for :func:`dmm_step`
-    starts : (S, D) standardised; the first is warm (its metric ``warm_metric`` (D, D), and
-        Start Check leaves it) unless ``fresh``
+    starts : (S, D) standardised; Start Check leaves the first alone unless ``fresh`` (it
+        continues the previous maximum)
     multiway : add the conditional means of the components whose peak (weight / sqrt|S~|,
         ``params[0]``) is within :data:`MULTIWAY_LOG_MIN_PEAK` of the highest
     start_check : add two starts along the spread's main axis, +- reach sigma, for every
         start where the gradient promises no gain (fresh searches, or several starts)
+    warm_metric : the first start's BFGS metric (D, D) (the last step's), or empty (0, 0):
+        every start's metric is then the metric scale times the spread (gradient ascent always
+        uses the spread)
 
     Returns
     -------
@@ -535,7 +528,8 @@ def dmm_ascend(params: tuple, means: np.ndarray, spread: np.ndarray, reach: floa
     metrics = np.empty((x.shape[0], n_dims, n_dims))
     metrics[:] = metric
     if optimizer == 0:
-        metrics[0] = warm_metric
+        if warm_metric.size:
+            metrics[0] = warm_metric
         iterations = bfgs(dmm_log_density_and_grad, params, x, value, gradient, metrics, ftol,
                           max_iter)
     else:
@@ -570,7 +564,7 @@ def warm_up() -> None:
     dmm_query(field, family, 0, -1.0, np.zeros(1))
     for optimizer in (0, 1):
         settings = (0, -1.0, optimizer, 2.0, 1e-4, 5, 0.1)
-        for warm in (True, False):
-            dmm_step(field, family, settings, np.zeros(1), np.zeros(1), np.ones((1, 1)), warm)
-        dmm_ascend(params, np.zeros((1, 1)), np.ones((1, 1)), 1.0, settings, np.zeros((1, 1)),
-                   True, True, True, np.ones((1, 1)))
+        for metric in (np.ones((1, 1)), np.empty((0, 0))):
+            dmm_step(field, family, settings, np.zeros(1), np.zeros(1), metric)
+            dmm_ascend(params, np.zeros((1, 1)), np.ones((1, 1)), 1.0, settings,
+                       np.zeros((1, 1)), True, True, True, metric)

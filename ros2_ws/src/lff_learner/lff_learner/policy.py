@@ -63,7 +63,7 @@ MULTIWAY = ("first", "always", "never")
 # (the 1-D peak curvature stays within 0.2..0.9 per variance for eps in [0.05, 1]): BFGS's first
 # step is then close to a Newton step.
 BFGS_METRIC_SCALE = 2.0
-# The metric argument of a compiled step that is not warm (it is not read).
+# The warm metric of a compiled search that is not warm (kernels.dmm_ascend).
 _NO_METRIC = np.empty((0, 0))
 
 
@@ -192,7 +192,6 @@ class _Query:
     dmm: DonutMixture                # its radii are the donut's at ``eps``
     conditional: "FieldQuery"
     eps: float
-    metric: np.ndarray
 
 
 class FieldQuery(NamedTuple):
@@ -350,7 +349,7 @@ class DonutPolicy:
             return self._step(state, previous)
         query = self._query(state)
         fresh = previous is None
-        own, warm_metric = None, query.metric
+        own, warm_metric = None, _NO_METRIC
         if fresh:
             q = query.conditional
             first = q.mean if options.first_step == "mean" else self.family.sample(
@@ -389,8 +388,7 @@ class DonutPolicy:
         warm = own is not None
         answer, velocity, mean, eps, iterations, metric = kernels.dmm_step(
             self.field.params, self.family.params, self._settings, kernels.as_array(state),
-            kernels.as_array(first), kernels.as_array(self._memory[3]) if warm else _NO_METRIC,
-            warm)
+            kernels.as_array(first), kernels.as_array(self._memory[3]) if warm else _NO_METRIC)
         self._memory = (velocity.copy(), answer, own, metric)
         return velocity, PolicyInfo(mean, eps, iterations)
 
@@ -427,7 +425,7 @@ class DonutPolicy:
             raise ValueError("starts must hold at least one velocity, got none")
         query = self._query(state)
         ascended, found = self._ascend(query, self.field.to_standardised(starts),
-                                       self.options.multiway != "never", True, query.metric)
+                                       self.options.multiway != "never", True, _NO_METRIC)
         return DonutSearch(query.dmm, query.eps, ascended, found)
 
     def _query(self, state: np.ndarray) -> "_Query":
@@ -437,14 +435,14 @@ class DonutPolicy:
                                                       kernels.as_array(state))
         q = FieldQuery(*q)
         dmm = DonutMixture(params[0], q.means, field.precisions, self.family, r_a, r_b)
-        metric = BFGS_METRIC_SCALE * q.spread if self.options.optimizer == "bfgs" else q.spread
-        return _Query(dmm, q, eps, metric)
+        return _Query(dmm, q, eps)
 
     def _ascend(self, query: "_Query", starts: np.ndarray, multiway: bool, fresh: bool,
                 warm_metric: np.ndarray) -> tuple[np.ndarray, Maxima]:
-        """Ascend from ``starts`` (S, D) standardised, the first of them warm unless ``fresh``;
-        returns every start ascended (after Multi-way and Start Check) and the maxima, in one
-        compiled call (:func:`kernels.dmm_ascend`)."""
+        """Ascend from ``starts`` (S, D) standardised (Start Check leaves the first alone unless
+        ``fresh``; ``warm_metric`` its metric, or empty); returns every start ascended (after
+        Multi-way and Start Check) and the maxima, in one compiled call
+        (:func:`kernels.dmm_ascend`)."""
         dmm, conditional = query.dmm, query.conditional
         reach = max(donut_width(self.field.n_dims, dmm.r_a, dmm.r_b, self._options.gamma), 1.0)
         ascended, x, value, gradient, iterations, metrics = kernels.dmm_ascend(

@@ -10,8 +10,8 @@ from lff_learner.dmm import DonutMixture, exploration
 from lff_learner.donut import donut_width
 from lff_learner.gmm import GaussianMixture
 from lff_learner.optimize import bfgs_maximize, gradient_ascent
-from lff_learner.policy import (BalancedMeanPolicy, DonutPolicy, MeanPolicy, PolicyInfo,
-                                PolicyOptions, VelocityField)
+from lff_learner.policy import (BFGS_METRIC_SCALE, BalancedMeanPolicy, DonutPolicy, MeanPolicy,
+                                PolicyInfo, PolicyOptions, VelocityField)
 from lff_learner.scaling import Standardizer
 
 IDENTITY = Standardizer.from_parameters([0.0, 0.0], [1.0, 1.0])
@@ -305,12 +305,13 @@ def numpy_search(policy, state, starts, multiway, fresh, warm_metric):
     the DMM's own objective, step by step in numpy: what the one compiled search must do."""
     query = policy._query(state)
     dmm, q, o = query.dmm, query.conditional, policy.options
+    metric = (BFGS_METRIC_SCALE if o.optimizer == "bfgs" else 1.0) * q.spread
     if multiway:
         peaks = dmm.log_weights
         starts = np.concatenate([starts, q.means[peaks >= peaks.max() + np.log(1e-3)]])
     value, gradient = dmm.log_density_and_grad(starts)
     if o.start_check and (fresh or len(starts) > 1):
-        flat = 0.5 * (gradient * (gradient @ query.metric)).sum(1) <= o.ftol
+        flat = 0.5 * (gradient * (gradient @ metric)).sum(1) <= o.ftol
         flat[0] &= fresh
         if flat.any():
             variances, axes = np.linalg.eigh(q.spread)
@@ -323,11 +324,12 @@ def numpy_search(policy, state, starts, multiway, fresh, warm_metric):
             gradient = np.concatenate([gradient, moved_gradient])
     if o.optimizer == "bfgs":
         metrics = np.empty(starts.shape + starts.shape[1:])
-        metrics[...] = query.metric
-        metrics[0] = warm_metric
+        metrics[...] = metric
+        if warm_metric.size:
+            metrics[0] = warm_metric
         return starts, bfgs_maximize(*dmm.objective, starts, value, gradient, metrics,
                                      ftol=o.ftol, max_iter=o.max_iter)
-    return starts, gradient_ascent(*dmm.objective, starts, value, gradient, query.metric,
+    return starts, gradient_ascent(*dmm.objective, starts, value, gradient, metric,
                                    step=o.learning_rate, ftol=o.ftol, max_iter=o.max_iter)
 
 
@@ -349,7 +351,8 @@ def test_the_compiled_search_is_multiway_and_start_check_written_out(n_dims, opt
     state = np.zeros(n_dims)
     query = policy._query(state)
     starts = np.concatenate([query.conditional.means[:2], rng.normal(size=(2, n_dims))])
-    warm_metric = query.metric if fresh else 0.5 * query.metric
+    spread = query.conditional.spread
+    warm_metric = np.empty((0, 0)) if fresh else 0.5 * BFGS_METRIC_SCALE * spread
     expected_starts, expected = numpy_search(policy, state, starts, multiway, fresh,
                                              warm_metric)
     ascended, found = policy._ascend(query, starts, multiway, fresh, warm_metric)
