@@ -41,7 +41,10 @@ nodes' drops. Such states are printed and left out of the counts.
 
 Printed per case: replies, drops (states sent without a reply, as the pinger counts them, and as
 the learner's ~/status counts them from its publisher's sequence numbers), p50 / p99 / max round trip
-[ms], and the ratios learner/echo of p50 and p99, against the echo alone and the loaded echo.
+[ms], and the ratios learner/echo of p50 and p99, against the echo alone and the loaded echo;
+with the load, for each case and round, how many queries per second the load's clients got
+answered while the states were sent and their round trip (a learner holds a query that would
+delay the next state until that state is answered, which lowers the clients' rate a little).
 Targets: no drops, learner p99 within 1.25 x the echo's p99. The machine is shared: compare
 numbers from the same run, and with ``--rounds`` the cases take turns, so that a busier minute
 of the host falls on all of them rather than on whichever case ran in it. ``--priority N`` runs
@@ -217,10 +220,11 @@ def run_pinger(joints: list[str], states_file: str, seconds: float, result_file:
                                              "replies": arrivals, "learner_dropped": counted}))
 
 
-def run_load(bags: list[str], seconds: float, state: list[float]) -> None:
+def run_load(bags: list[str], seconds: float, state: list[float], query_log: str) -> None:
     """What runs beside the stream: a long fit started just before the trial, and two
     ~/query_velocity clients at about 100 Hz each, asking for the first step of a trajectory
-    (the search with Multi-way starts, the dearest query) at ``state``."""
+    (the search with Multi-way starts, the dearest query) at ``state``. Each answered query's
+    (end [s, system clock], round trip [s]) goes to ``query_log`` (JSON) when the load ends."""
     import rclpy
     from rclpy.executors import MultiThreadedExecutor
 
@@ -246,12 +250,14 @@ def run_load(bags: list[str], seconds: float, state: list[float]) -> None:
         client = node.create_client(QueryVelocity, "/learner/query_velocity")
         client.wait_for_service(timeout_sec=30)
         while time.monotonic() < end:
+            sent = time.perf_counter()
             try:
                 reply = call(client, QueryVelocity.Request(position=state, previous=[]), 1.0)
             except PeerError:
                 continue
             if not reply.ok:
                 raise SystemExit(f"the load's query was refused: {reply.message}")
+            answered.append((time.time(), time.perf_counter() - sent))
             time.sleep(0.01)
 
     kinds = load_kinds()
@@ -260,9 +266,15 @@ def run_load(bags: list[str], seconds: float, state: list[float]) -> None:
          if "queries" in kinds]
     for thread in threads:
         thread.start()
+    answered: list[tuple[float, float]] = []
     print("load running", flush=True)
-    while time.monotonic() < end:
-        time.sleep(0.1)
+    try:
+        while time.monotonic() < end:
+            time.sleep(0.1)
+    except KeyboardInterrupt:  # the benchmark stops the load when the pinger is done
+        pass
+    finally:
+        Path(query_log).write_text(json.dumps(answered))
     rclpy.try_shutdown()
 
 
@@ -400,6 +412,7 @@ def measure(case: str, group, workdir: Path, seconds: float, rate: float, joints
     states_file = workdir / f"{case}_states.npy"
     np.save(states_file, states)
     result_file = workdir / f"{case}.json"
+    query_log = workdir / f"{case}_queries.json"
     loader = learner = None
     if learner_params is not None or load:
         # the echo under load: a learner that streams nothing (it listens elsewhere) does the
@@ -416,7 +429,8 @@ def measure(case: str, group, workdir: Path, seconds: float, rate: float, joints
                 "--bags", json.dumps(list(params["demo_bags"])),
                 # a state of the model the load queries (the echo's carry its sequence first)
                 "--query-state", json.dumps(
-                    (states[0] if learner_params is not None else states[0, 1:]).tolist())])
+                    (states[0] if learner_params is not None else states[0, 1:]).tolist()),
+                "--query-log", str(query_log)])
             if not loader.wait_for_output("load running", 60):
                 raise SystemExit(f"{case}: the load did not start:\n{loader.log_text()}")
             time.sleep(1.0)  # the long fit is under way before the trial starts
@@ -447,7 +461,21 @@ def measure(case: str, group, workdir: Path, seconds: float, rate: float, joints
     if late:
         print(f"{case}: the pinger stalled past {late} states' periods and did not send them",
               flush=True)
+    if query_log.exists():
+        print(f"{case}: {query_figures(json.loads(query_log.read_text()), result['sent'])}",
+              flush=True)
     return rtt, len(unanswered), result.get("learner_dropped")
+
+
+def query_figures(answered: list[list[float]], sent: list[float]) -> str:
+    """The load's queries answered while the states were sent: how many per second, and their
+    round trip p50 / p99 (the price of answering them between states)."""
+    timed = [trip for end, trip in answered if sent[0] <= end <= sent[-1]]
+    if not timed:
+        return "no query answered while timed"
+    p50, p99 = np.percentile(np.array(timed) * 1e3, [50, 99])
+    return (f"{len(timed) / (sent[-1] - sent[0]):.0f} queries/s answered while timed, round trip "
+            f"p50 / p99 {p50:.2f} / {p99:.2f} ms")
 
 
 def main() -> None:
@@ -466,6 +494,7 @@ def main() -> None:
     ap.add_argument("--joints", default="[]")
     ap.add_argument("--bags", default="[]")
     ap.add_argument("--query-state", default="[0.0]")
+    ap.add_argument("--query-log", default=os.devnull)
     ap.add_argument("--states")
     ap.add_argument("--result")
     ap.add_argument("--start-trial", action="store_true")
@@ -478,7 +507,8 @@ def main() -> None:
         return run_pinger(json.loads(args.joints), args.states, args.seconds, args.result,
                           args.start_trial, args.rate, args.priority)
     if args.role == "load":
-        return run_load(json.loads(args.bags), args.seconds, json.loads(args.query_state))
+        return run_load(json.loads(args.bags), args.seconds, json.loads(args.query_state),
+                        args.query_log)
 
     from lff_common.processes import ProcessGroup
 
