@@ -18,7 +18,7 @@ once only when it will be done before the next message is due (:class:`RequestSl
 messages' recent interval and the longest recent answer), else right after the next message
 (or, should that be late, at 1.5 intervals). A request then waits up to one message interval
 longer, and the stream does not wait for it (measured: a DMM query took 0.5-0.9 ms in the loop
-beside a fit, which at 200 queries/s was in front of one state in seven).
+beside a fit, and the load's queries kept the loop busy about a tenth of the time).
 
 Use it for a node that has nothing else to execute (no timers or other subscriptions);
 publishers on that node are fine, and nothing else may spin the node.
